@@ -1,0 +1,47 @@
+#include "cholesky_solver.h"
+
+#include <Eigen/CholmodSupport>
+#include <atomic>
+
+#include "error.h"
+
+namespace polyhex {
+namespace {
+std::atomic<long> g_factorizations{0};
+}
+
+struct CholeskySolver::Impl {
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
+  Eigen::Index n = 0;
+};
+
+CholeskySolver::CholeskySolver(const Eigen::SparseMatrix<double>& A) : impl_(std::make_unique<Impl>()) {
+  if (A.rows() != A.cols() || A.rows() == 0)
+    throw SolverError("Cholesky: matrix must be square and non-empty, got " + std::to_string(A.rows()) + " x " +
+                      std::to_string(A.cols()));
+  impl_->n = A.rows();
+  impl_->llt.compute(A);
+  ++g_factorizations;
+  if (impl_->llt.info() != Eigen::Success)
+    throw SolverError("Cholesky: factorization of a " + std::to_string(A.rows()) +
+                      " x " + std::to_string(A.rows()) + " matrix failed (not positive definite)");
+}
+
+CholeskySolver::~CholeskySolver() = default;
+CholeskySolver::CholeskySolver(CholeskySolver&&) noexcept = default;
+CholeskySolver& CholeskySolver::operator=(CholeskySolver&&) noexcept = default;
+
+Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
+  if (B.rows() != impl_->n)
+    throw SolverError("Cholesky: right-hand side has " + std::to_string(B.rows()) + " rows, matrix order is " +
+                      std::to_string(impl_->n));
+  Eigen::MatrixXd X = impl_->llt.solve(B);
+  if (impl_->llt.info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
+  return X;
+}
+
+Eigen::Index CholeskySolver::size() const { return impl_->n; }
+
+long CholeskySolver::factorization_count() { return g_factorizations.load(); }
+
+}  // namespace polyhex

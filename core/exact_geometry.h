@@ -1,0 +1,23 @@
+#pragma once
+// Exact geometric predicates on triangles (CGAL's filtered exact predicates inside the .cpp).
+#include <utility>
+#include <vector>
+
+#include "mesh.h"
+
+namespace polyhex {
+
+/// True when the three points are exactly collinear (or coincide): a zero-area triangle.
+bool collinear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+struct SelfIntersectionOptions {
+  size_t max_pairs = 1000;  ///< stop collecting after this many pairs (the count is then a lower bound)
+};
+
+/// Pairs of triangles (i < j) that intersect other than in the vertices or the edge they share.
+/// Triangles that share one vertex intersect when an edge of one crosses the other; triangles that
+/// share an edge intersect when they fold onto each other. Degenerate triangles are skipped.
+/// Exact predicates; pairs sorted.
+std::vector<std::pair<int, int>> self_intersecting_pairs(const TriMesh& mesh, const SelfIntersectionOptions& opt = {});
+
+}  // namespace polyhex
