@@ -1,0 +1,5 @@
+add_library(polyhex_hexmesh
+  hex_quality.cpp)
+add_library(polyhex::hexmesh ALIAS polyhex_hexmesh)
+target_link_libraries(polyhex_hexmesh PUBLIC polyhex::volume)
+polyhex_warnings(polyhex_hexmesh)

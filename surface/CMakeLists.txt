@@ -1,0 +1,6 @@
+add_library(polyhex_surface
+  level_set.cpp)
+add_library(polyhex::surface ALIAS polyhex_surface)
+target_link_libraries(polyhex_surface PUBLIC polyhex::io
+  PRIVATE OpenVDB::openvdb TBB::tbb NLopt::nlopt_cxx)
+polyhex_warnings(polyhex_surface)

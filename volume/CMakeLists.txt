@@ -1,0 +1,5 @@
+add_library(polyhex_volume
+  tetrahedralize.cpp)
+add_library(polyhex::volume ALIAS polyhex_volume)
+target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen)
+polyhex_warnings(polyhex_volume)
