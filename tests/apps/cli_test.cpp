@@ -1,0 +1,146 @@
+// The polyhex binary as users and scripts see it: exit codes, one-line errors, JSON on stdout,
+// and no partial output file after a failure (../shared/CONTRACT.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "io/mesh_io.h"
+#include "io/surface_io.h"
+#include "support/test_support.h"
+
+namespace polyhex {
+namespace {
+namespace fs = std::filesystem;
+using test::run_polyhex;
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, VersionHelpAndUsage) {
+  auto r = run_polyhex("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("polyhex 0."), std::string::npos);
+  r = run_polyhex("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* cmd : {"check", "quality", "convert", "example"}) {
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+    EXPECT_EQ(run_polyhex(std::string(cmd) + " --help").exit_code, 0) << cmd;
+  }
+  for (const char* bad : {"", "frobnicate", "check", "check a.obj --bogus", "example torus"}) {
+    r = run_polyhex(std::string("--quiet ") + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(lines(r.err), 1) << bad << ": " << r.err;
+  }
+}
+
+TEST(Cli, CheckValidSurfaceGivesJson) {
+  const std::string dir = test::scratch_dir();
+  write_surface(dir + "/torus.obj", test::torus_surface(24, 12));
+  const auto r = run_polyhex("check --json " + dir + "/torus.obj");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["triangles"], 24 * 12 * 2);
+  EXPECT_EQ(j["vertices"], 24 * 12);
+  for (const char* key : {"closed", "manifold", "oriented", "outward", "valid"}) EXPECT_TRUE(j[key].get<bool>()) << key;
+  EXPECT_EQ(j["degenerate_triangles"], 0);
+  EXPECT_EQ(j["self_intersections"], 0);
+}
+
+TEST(Cli, CheckInvalidSurfaceStillPrintsJsonAndExits2) {
+  const std::string dir = test::scratch_dir();
+  TriMesh open = test::box_surface();
+  open.F.conservativeResize(10, 3);
+  write_surface(dir + "/open.off", open);
+  const auto r = run_polyhex("check --json " + dir + "/open.off");
+  EXPECT_EQ(r.exit_code, 2);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["valid"].get<bool>());
+  EXPECT_FALSE(j["closed"].get<bool>());
+  EXPECT_NE(r.err.find("open.off"), std::string::npos);
+}
+
+TEST(Cli, BadFilesGiveOneLineAndExit2) {
+  const std::string dir = test::scratch_dir();
+  test::write_file(dir + "/empty.obj", "");
+  test::write_file(dir + "/noise.stl", std::string(1000, '\x7f'));
+  test::write_file(dir + "/huge.off", "OFF\n1000000000000 1000000000000 0\n");
+  test::write_file(dir + "/trunc.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n");
+  fs::create_directory(dir + "/folder.obj");
+  for (const char* f : {"empty.obj", "noise.stl", "huge.off", "trunc.ply", "folder.obj", "missing.obj"}) {
+    for (const char* cmd : {"check ", "check --json "}) {
+      const auto r = run_polyhex(std::string("--quiet ") + cmd + dir + "/" + f);
+      EXPECT_EQ(r.exit_code, 2) << f;
+      EXPECT_EQ(lines(r.err), 1) << f << ": " << r.err;
+      EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+    }
+  }
+}
+
+TEST(Cli, RealFlawedFilesAreRejected) {
+  POLYHEX_REQUIRE_SHARED();
+  for (const char* f : {"bad/bimba-1k-selfintersecting.off", "bad/beethoven-open.obj"}) {
+    const auto r = run_polyhex("check --json " + test::shared_mesh(f));
+    EXPECT_EQ(r.exit_code, 2) << f;
+    EXPECT_FALSE(nlohmann::json::parse(r.out)["valid"].get<bool>());
+  }
+  const auto r = run_polyhex("check --json " + test::shared_mesh("nested/head-skull.off"));
+  EXPECT_EQ(r.exit_code, 0) << "inside-out is reoriented, not rejected";
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["outward"].get<bool>());
+  EXPECT_NE(r.err.find("inside out"), std::string::npos);
+}
+
+TEST(Cli, ExampleWritesAValidSurfaceAndNothingOnFailure) {
+  const std::string dir = test::scratch_dir();
+  auto r = run_polyhex("example bracket --resolution 48 -o " + dir + "/bracket.stl");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_polyhex("check --json " + dir + "/bracket.stl");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["genus"], 2);
+  r = run_polyhex("--quiet example bracket -o " + dir + "/missing/bracket.obj");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  r = run_polyhex("example nonesuch -o " + dir + "/x.obj");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir + "/x.obj"));
+  EXPECT_FALSE(fs::exists(dir + "/missing"));
+}
+
+TEST(Cli, QualityAndConvert) {
+  const std::string dir = test::scratch_dir();
+  HexMesh grid = test::hex_grid(3);
+  grid.V(0, 0) = 1.5;  // push the corner vertex past its hex's far face: one inverted hex
+  write_volume_mesh(dir + "/grid.vtu", volume_mesh(grid));
+  auto r = run_polyhex("quality --json " + dir + "/grid.vtu");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cells"], 27);
+  EXPECT_EQ(j["inverted"], 1);
+  EXPECT_EQ(j["max_scaled_jacobian"], 1.0);
+  EXPECT_EQ(j["histogram"].size(), 10u);
+  int total = 0;
+  for (int c : j["histogram"]) total += c;
+  EXPECT_EQ(total, 27);
+  for (const char* ext : {".vtk", ".mesh", ".msh", ".inp", ".vtu"}) {
+    const std::string out = dir + "/converted" + ext;
+    r = run_polyhex("convert " + dir + "/grid.vtu " + out);
+    ASSERT_EQ(r.exit_code, 0) << ext << ": " << r.err;
+    EXPECT_TRUE(fs::exists(out));
+    if (std::string(ext) == ".inp") continue;  // no reader of ours; checked with meshio in io_tests
+    r = run_polyhex("quality --json " + out);
+    ASSERT_EQ(r.exit_code, 0) << ext << ": " << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["min_scaled_jacobian"], j["min_scaled_jacobian"]) << ext;
+  }
+  r = run_polyhex("convert " + dir + "/grid.vtu " + dir + "/nodir/out.vtk");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_polyhex("convert " + dir + "/grid.vtu " + dir + "/out.xyz");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir + "/out.xyz"));
+  write_surface(dir + "/box.obj", test::box_surface());
+  r = run_polyhex("quality " + dir + "/box.obj");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace polyhex

@@ -1,0 +1,52 @@
+#include "core/cholesky_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCore>
+
+#include "core/error.h"
+
+namespace polyhex {
+namespace {
+
+// 2D grid Laplacian plus a small diagonal shift: SPD, sparse, n = k^2.
+Eigen::SparseMatrix<double> grid_laplacian(int k) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [k](int i, int j) { return i * k + j; };
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) {
+      t.emplace_back(id(i, j), id(i, j), 4.01);
+      if (i + 1 < k) t.emplace_back(id(i, j), id(i + 1, j), -1), t.emplace_back(id(i + 1, j), id(i, j), -1);
+      if (j + 1 < k) t.emplace_back(id(i, j), id(i, j + 1), -1), t.emplace_back(id(i, j + 1), id(i, j), -1);
+    }
+  Eigen::SparseMatrix<double> A(k * k, k * k);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+TEST(CholeskySolver, SolvesSeveralRightHandSidesWithOneFactorization) {
+  const auto A = grid_laplacian(60);
+  const long before = CholeskySolver::factorization_count();
+  const CholeskySolver solver(A);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Random(A.rows(), 3);
+  const Eigen::MatrixXd B = A * X;
+  const Eigen::MatrixXd Y = solver.solve(B);
+  const Eigen::MatrixXd Y2 = solver.solve(B.col(1));
+  EXPECT_EQ(CholeskySolver::factorization_count(), before + 1);
+  EXPECT_LT((Y - X).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((Y2 - X.col(1)).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_EQ(solver.size(), A.rows());
+}
+
+TEST(CholeskySolver, RejectsIndefiniteAndMismatchedInput) {
+  Eigen::SparseMatrix<double> A(2, 2);
+  A.insert(0, 0) = 1;
+  A.insert(1, 1) = -1;
+  EXPECT_THROW(CholeskySolver{A}, SolverError);
+  EXPECT_THROW(CholeskySolver{Eigen::SparseMatrix<double>(2, 3)}, SolverError);
+  const CholeskySolver ok(grid_laplacian(3));
+  EXPECT_THROW(ok.solve(Eigen::MatrixXd::Ones(4, 1)), SolverError);
+}
+
+}  // namespace
+}  // namespace polyhex

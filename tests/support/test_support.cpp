@@ -1,0 +1,138 @@
+#include "test_support.h"
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace polyhex::test {
+namespace fs = std::filesystem;
+
+std::string shared_dir() { return POLYHEX_SHARED_DIR; }
+bool has_shared_meshes() { return fs::is_directory(shared_dir() + "/meshes"); }
+std::string shared_mesh(const std::string& name) { return shared_dir() + "/meshes/" + name; }
+
+std::string scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  const fs::path dir = fs::path(POLYHEX_TEST_TMP) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TriMesh box_surface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  TriMesh m;
+  m.V.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    m.V.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()), ((i & 4) ? hi.z() : lo.z());
+  m.F.resize(12, 3);
+  m.F << 0, 2, 1, 1, 2, 3,  // z = lo
+      4, 5, 6, 5, 7, 6,     // z = hi
+      0, 1, 4, 1, 5, 4,     // y = lo
+      2, 6, 3, 3, 6, 7,     // y = hi
+      0, 4, 2, 2, 4, 6,     // x = lo
+      1, 3, 5, 3, 7, 5;     // x = hi
+  return m;
+}
+
+HexMesh unit_hex() { return hex_grid(1); }
+
+HexMesh hex_grid(int n) {
+  HexMesh m;
+  const int p = n + 1;
+  m.V.resize(p * p * p, 3);
+  auto id = [p](int i, int j, int k) { return i + p * (j + p * k); };
+  for (int k = 0; k < p; ++k)
+    for (int j = 0; j < p; ++j)
+      for (int i = 0; i < p; ++i) m.V.row(id(i, j, k)) << i, j, k;
+  m.H.resize(n * n * n, 8);
+  int h = 0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        m.H.row(h++) << id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1);
+  return m;
+}
+
+TriMesh sphere_surface(int subdivisions, double r) {
+  std::vector<Eigen::Vector3d> V = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<Eigen::Vector3i> F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                    {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int s = 0; s < subdivisions; ++s) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      V.push_back((V[a] + V[b]).normalized());
+      return mid[key] = static_cast<int>(V.size()) - 1;
+    };
+    std::vector<Eigen::Vector3i> G;
+    for (const auto& f : F) {
+      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      G.insert(G.end(), {{f[0], a, c}, {a, f[1], b}, {c, b, f[2]}, {a, b, c}});
+    }
+    F.swap(G);
+  }
+  TriMesh m;
+  m.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (size_t i = 0; i < V.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = r * V[i].transpose();
+  for (size_t i = 0; i < F.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = F[i].transpose();
+  return m;
+}
+
+TriMesh torus_surface(int n, int m, double R, double r) {
+  TriMesh t;
+  t.V.resize(n * m, 3);
+  t.F.resize(2 * n * m, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / m;
+      t.V.row(i * m + j) << (R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v);
+    }
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const int a = i * m + j, b = ((i + 1) % n) * m + j, c = ((i + 1) % n) * m + (j + 1) % m, d = i * m + (j + 1) % m;
+      t.F.row(f++) << a, b, c;
+      t.F.row(f++) << a, c, d;
+    }
+  return t;
+}
+
+RunResult run_polyhex(const std::string& args) {
+  const std::string dir = POLYHEX_TEST_TMP;
+  fs::create_directories(dir);
+  static int counter = 0;
+  const std::string tag = dir + "/run" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string cmd = std::string("'") + POLYHEX_BINARY + "' " + args + " </dev/null >" + tag + ".out 2>" + tag + ".err";
+  const int status = std::system(cmd.c_str());
+  RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0),
+              read_file(tag + ".out"), read_file(tag + ".err")};
+  fs::remove(tag + ".out");
+  fs::remove(tag + ".err");
+  return r;
+}
+
+}  // namespace polyhex::test

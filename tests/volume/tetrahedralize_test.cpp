@@ -1,0 +1,56 @@
+#include "volume/tetrahedralize.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "examples/example_solids.h"
+#include "support/test_support.h"
+
+namespace polyhex {
+namespace {
+
+double total_volume(const TetMesh& m, double* min_volume) {
+  double sum = 0, lo = 1e300;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    const double v = tet_signed_volume(m.V.row(m.T(t, 0)), m.V.row(m.T(t, 1)), m.V.row(m.T(t, 2)), m.V.row(m.T(t, 3)));
+    sum += v;
+    lo = std::min(lo, v);
+  }
+  *min_volume = lo;
+  return sum;
+}
+
+TEST(Tetrahedralize, BoxTetsArePositiveAndFillTheVolume) {
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 1));
+  const TetMesh m = tetrahedralize(box);
+  double lo = 0;
+  EXPECT_NEAR(total_volume(m, &lo), 2.0, 1e-12);
+  EXPECT_GT(lo, 0);
+  EXPECT_EQ(m.V.topRows(8), box.V) << "surface vertices first and unmoved";
+}
+
+TEST(Tetrahedralize, VolumeBoundRefinesTheInterior) {
+  // With the surface kept (no Steiner point on it), refinement needs boundary triangles small
+  // enough for interior points not to encroach on them: a subdivided sphere.
+  const TriMesh sphere = test::sphere_surface(3);
+  const TetMesh coarse = tetrahedralize(sphere, {-1});
+  const TetMesh fine = tetrahedralize(sphere, {0.001});
+  double lo = 0;
+  EXPECT_NEAR(total_volume(fine, &lo), signed_volume(sphere), 1e-12);
+  EXPECT_GT(lo, 0);
+  EXPECT_GT(fine.T.rows(), 2 * coarse.T.rows());
+  EXPECT_GT(fine.V.rows(), sphere.V.rows());
+  EXPECT_EQ(fine.V.topRows(sphere.V.rows()), sphere.V);
+}
+
+TEST(Tetrahedralize, ExampleSolidKeepsItsSurface) {
+  const TriMesh torus = make_example("torus", {32});
+  const TetMesh m = tetrahedralize(torus);
+  double lo = 0;
+  EXPECT_NEAR(total_volume(m, &lo), signed_volume(torus), 1e-9 * signed_volume(torus));
+  EXPECT_GT(lo, 0);
+  EXPECT_EQ(m.V.topRows(torus.V.rows()), torus.V);
+}
+
+}  // namespace
+}  // namespace polyhex
