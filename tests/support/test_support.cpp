@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,10 @@ namespace polyhex::test {
 namespace fs = std::filesystem;
 
 std::string shared_dir() { return POLYHEX_SHARED_DIR; }
+bool running_in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string(ci) == "true";
+}
 bool has_shared_meshes() { return fs::is_directory(shared_dir() + "/meshes"); }
 std::string shared_mesh(const std::string& name) { return shared_dir() + "/meshes/" + name; }
 

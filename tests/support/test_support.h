@@ -14,6 +14,7 @@ std::string shared_dir();
 /// ../shared/meshes/NAME, or skips the calling test when missing (use via POLYHEX_MESH).
 std::string shared_mesh(const std::string& name);
 bool has_shared_meshes();
+bool running_in_ci();
 
 /// A fresh empty directory for this test: build/tests/tmp/<suite>.<test>.
 std::string scratch_dir();
@@ -40,7 +41,12 @@ RunResult run_polyhex(const std::string& args);
 
 }  // namespace polyhex::test
 
-#define POLYHEX_REQUIRE_SHARED()                                             \
-  do {                                                                       \
-    if (!::polyhex::test::has_shared_meshes()) GTEST_SKIP() << "no ../shared/meshes"; \
+/// Skips a test that reads ../shared/meshes when it is absent, except under CI (CI=true), which
+/// always has it: there a missing folder fails the test.
+#define POLYHEX_REQUIRE_SHARED()                                                          \
+  do {                                                                                    \
+    if (!::polyhex::test::has_shared_meshes()) {                                          \
+      if (::polyhex::test::running_in_ci()) FAIL() << "CI without " << ::polyhex::test::shared_dir(); \
+      GTEST_SKIP() << "no " << ::polyhex::test::shared_dir() << "/meshes";                \
+    }                                                                                     \
   } while (0)

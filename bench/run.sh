@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Benchmarks the polyhex commands on ../shared/meshes and on generated examples: wall time and
+# peak memory per command and model (GNU time -v). Writes a Markdown table to stdout and to
+# bench/results.md (or the file given as $1). Timing lives here, never in the tests.
+#   bash bench/run.sh [OUT.md]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${POLYHEX:-build/apps/polyhex}
+SHARED=${POLYHEX_SHARED_DIR:-../shared}
+OUT=${1:-bench/results.md}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+[ -x "$BIN" ] || { echo "build first: bash scripts/build.sh" >&2; exit 2; }
+[ -x /usr/bin/time ] || { echo "needs GNU time (apt-get install time)" >&2; exit 2; }
+
+rows=()
+measure() {  # measure COMMAND-NAME MODEL TRIANGLES ARGS...
+  local cmd=$1 model=$2 tris=$3; shift 3
+  local status=0
+  /usr/bin/time -v "$BIN" --quiet "$@" >"$TMP/out" 2>"$TMP/time" || status=$?
+  local wall rss
+  wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$TMP/time" | awk -F: '{ if (NF == 3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
+  rss=$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$TMP/time")
+  rows+=("| $cmd | $model | $tris | $wall | $rss | $status |")
+  printf '%-8s %-28s %8s tris  %6s s  %6s MB  exit %s\n' "$cmd" "$model" "$tris" "$wall" "$rss" "$status" >&2
+}
+
+# Generated examples: time to generate, then to validate.
+for name in bracket lblock torus sphere; do
+  measure example "$name" "-" example "$name" -o "$TMP/$name.obj"
+  tris=$(grep -c '^f ' "$TMP/$name.obj")
+  measure check "$name (generated)" "$tris" check --json "$TMP/$name.obj"
+done
+# A large generated surface for the self-intersection budget (100K triangles under 1 s).
+measure example "sphere r104" "-" example sphere --resolution 104 -o "$TMP/big.obj"
+measure check "sphere r104 (generated)" "$(grep -c '^f ' "$TMP/big.obj")" check --json "$TMP/big.obj"
+
+if [ -d "$SHARED/meshes" ]; then
+  for m in "$SHARED"/meshes/*.obj "$SHARED"/meshes/*.off; do
+    [ -f "$m" ] || continue
+    tris=$(/usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['triangles'])" < <("$BIN" --quiet check --json "$m") 2>/dev/null || echo "?")
+    measure check "$(basename "$m")" "$tris" check --json "$m"
+  done
+fi
+
+{
+  echo "# polyhex benchmark"
+  echo
+  echo "$(date -u +%Y-%m-%d), $(nproc) cores, $(git rev-parse --short HEAD 2>/dev/null || echo unknown), command: bash bench/run.sh"
+  echo
+  echo "| command | model | triangles | wall s | peak MB | exit |"
+  echo "| --- | --- | ---: | ---: | ---: | ---: |"
+  printf '%s\n' "${rows[@]}"
+} | tee "$OUT"
