@@ -1,5 +1,7 @@
 add_library(polyhex_surface
-  level_set.cpp)
+  level_set.cpp
+  voxel_set.cpp
+  polycube_domain.cpp)
 add_library(polyhex::surface ALIAS polyhex_surface)
 target_link_libraries(polyhex_surface PUBLIC polyhex::io
   PRIVATE OpenVDB::openvdb TBB::tbb NLopt::nlopt_cxx)

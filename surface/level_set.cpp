@@ -83,6 +83,17 @@ void LevelSet::intersect(LevelSet&& other) { openvdb::tools::csgIntersection(*im
 
 double LevelSet::voxel_size() const { return impl_->grid->voxelSize()[0]; }
 
+std::vector<char> LevelSet::sample_inside(const Eigen::Vector3i& first, const Eigen::Vector3i& dims) const {
+  std::vector<char> out(static_cast<size_t>(dims.cast<long long>().prod()), 0);
+  auto acc = impl_->grid->getConstAccessor();
+  size_t n = 0;
+  for (int k = 0; k < dims.z(); ++k)
+    for (int j = 0; j < dims.y(); ++j)
+      for (int i = 0; i < dims.x(); ++i)
+        out[n++] = acc.getValue(openvdb::Coord(first.x() + i, first.y() + j, first.z() + k)) < 0;
+  return out;
+}
+
 long long LevelSet::interior_voxel_count() const {
   long long n = 0;
   for (auto it = impl_->grid->cbeginValueAll(); it; ++it)

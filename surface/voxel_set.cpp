@@ -1,0 +1,222 @@
+#include "voxel_set.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <map>
+
+#include "core/axis.h"
+#include "core/error.h"
+#include "surface/level_set.h"
+
+namespace polyhex {
+
+long long VoxelSet::count() const { return std::count(inside.begin(), inside.end(), 1); }
+
+VoxelSet voxelize(const TriMesh& surface, double cell) {
+  if (!(cell > 0)) throw InvalidInput("voxelize: cell size must be positive");
+  const Eigen::Vector3d lo = surface.V.colwise().minCoeff(), hi = surface.V.colwise().maxCoeff();
+  // Cells are the lattice cubes [n, n+1] * cell. OpenVDB samples at n * cell, so it samples the
+  // surface shifted by half a cell: sample n is then the centre of cell n.
+  const Eigen::Vector3i first = (lo / cell).array().floor().cast<int>() - 1;
+  const Eigen::Vector3i last = (hi / cell).array().ceil().cast<int>();
+  VoxelSet v;
+  v.dims = last - first + Eigen::Vector3i::Ones();
+  if (v.dims.cast<double>().prod() > double(1 << 27))
+    throw InvalidInput("voxelize: " + std::to_string(v.dims.x()) + " x " + std::to_string(v.dims.y()) + " x " +
+                       std::to_string(v.dims.z()) + " cells is too fine a grid");
+  v.cell = cell;
+  v.origin = first.cast<double>() * cell;
+  TriMesh shifted = surface;
+  shifted.V.rowwise() -= Eigen::RowVector3d::Constant(0.5 * cell);
+  v.inside = LevelSet::from_surface(shifted, cell).sample_inside(first, v.dims);
+  // Keep the outermost layer empty whatever the samples say.
+  for (int k = 0; k < v.dims.z(); ++k)
+    for (int j = 0; j < v.dims.y(); ++j)
+      for (int i = 0; i < v.dims.x(); ++i)
+        if (i == 0 || j == 0 || k == 0 || i == v.dims.x() - 1 || j == v.dims.y() - 1 || k == v.dims.z() - 1)
+          v.set(i, j, k, false);
+  return v;
+}
+
+namespace {
+
+constexpr int kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+// Labels the 6-connected components of cells whose flag equals `value`; returns the count.
+int label_components(const VoxelSet& v, bool value, std::vector<int>& label) {
+  label.assign(v.inside.size(), -1);
+  int count = 0;
+  std::deque<std::array<int, 3>> queue;
+  for (int k = 0; k < v.dims.z(); ++k)
+    for (int j = 0; j < v.dims.y(); ++j)
+      for (int i = 0; i < v.dims.x(); ++i) {
+        if (static_cast<bool>(v.inside[v.index(i, j, k)]) != value || label[v.index(i, j, k)] >= 0) continue;
+        label[v.index(i, j, k)] = count;
+        queue.push_back({i, j, k});
+        while (!queue.empty()) {
+          const auto c = queue.front();
+          queue.pop_front();
+          for (const auto& d : kFace) {
+            const int a = c[0] + d[0], b = c[1] + d[1], e = c[2] + d[2];
+            if (a < 0 || b < 0 || e < 0 || a >= v.dims.x() || b >= v.dims.y() || e >= v.dims.z()) continue;
+            const long long n = v.index(a, b, e);
+            if (static_cast<bool>(v.inside[n]) != value || label[n] >= 0) continue;
+            label[n] = count;
+            queue.push_back({a, b, e});
+          }
+        }
+        ++count;
+      }
+  return count;
+}
+
+// Adds cells to break every critical configuration found in one sweep; returns how many.
+long long break_critical(VoxelSet& v) {
+  long long added = 0;
+  // Edge-critical: the four cells around a lattice edge alternate in/out.
+  for (int axis = 0; axis < 3; ++axis) {
+    const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+    for (int k = 0; k < v.dims.z(); ++k)
+      for (int j = 0; j < v.dims.y(); ++j)
+        for (int i = 0; i < v.dims.x(); ++i) {
+          std::array<int, 3> p = {i, j, k};
+          if (p[b] + 1 >= v.dims[b] || p[c] + 1 >= v.dims[c]) continue;
+          auto cell = [&](int db, int dc) {
+            std::array<int, 3> q = p;
+            q[b] += db;
+            q[c] += dc;
+            return q;
+          };
+          const auto q00 = cell(0, 0), q11 = cell(1, 1), q10 = cell(1, 0), q01 = cell(0, 1);
+          const bool a00 = v.at(q00[0], q00[1], q00[2]), a11 = v.at(q11[0], q11[1], q11[2]);
+          const bool a10 = v.at(q10[0], q10[1], q10[2]), a01 = v.at(q01[0], q01[1], q01[2]);
+          if (a00 == a11 && a10 == a01 && a00 != a10) {
+            const auto& fill = a00 ? q10 : q00;
+            v.set(fill[0], fill[1], fill[2], true);
+            ++added;
+          }
+        }
+  }
+  // Vertex-critical: in a 2x2x2 block only two antipodal cells are in (or only two are out).
+  for (int k = 0; k + 1 < v.dims.z(); ++k)
+    for (int j = 0; j + 1 < v.dims.y(); ++j)
+      for (int i = 0; i + 1 < v.dims.x(); ++i) {
+        int in = 0;
+        std::array<bool, 8> f;
+        for (int n = 0; n < 8; ++n) in += f[n] = v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+        if (in != 2 && in != 6) continue;
+        for (int n = 0; n < 4; ++n) {
+          const int m = 7 - n;  // antipode
+          const bool pair_in = in == 2 && f[n] && f[m], pair_out = in == 6 && !f[n] && !f[m];
+          if (!pair_in && !pair_out) continue;
+          // Fill a cell next to n: for a pair of in-cells this joins them; for a pair of out-cells, fill n.
+          const int fill = pair_in ? (n ^ 1) : n;
+          v.set(i + (fill & 1), j + ((fill >> 1) & 1), k + ((fill >> 2) & 1), true);
+          ++added;
+          break;
+        }
+      }
+  return added;
+}
+
+}  // namespace
+
+bool is_well_composed(const VoxelSet& voxels) {
+  VoxelSet copy = voxels;
+  return break_critical(copy) == 0;
+}
+
+VoxelRepair repair_topology(VoxelSet& v) {
+  VoxelRepair r;
+  for (int round = 0; round < 1000; ++round) {
+    std::vector<int> label;
+    // Largest inside component.
+    const int n = label_components(v, true, label);
+    if (n > 1) {
+      std::vector<long long> size(n, 0);
+      for (int l : label)
+        if (l >= 0) ++size[l];
+      const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+      for (size_t c = 0; c < label.size(); ++c)
+        if (label[c] >= 0 && label[c] != keep) v.inside[c] = 0;
+      r.components_removed += n - 1;
+    }
+    // Cavities: outside components other than the one touching the border (cell 0 is outside).
+    label_components(v, false, label);
+    const int outer = label[0];
+    for (size_t c = 0; c < label.size(); ++c)
+      if (label[c] >= 0 && label[c] != outer) {
+        v.inside[c] = 1;
+        ++r.cavity_cells;
+      }
+    const long long added = break_critical(v);
+    r.critical_cells += added;
+    if (added == 0) return r;
+  }
+  throw MeshingError("voxel topology repair did not converge");
+}
+
+VoxelBoundary voxel_boundary(const VoxelSet& v) {
+  std::map<std::array<int, 3>, int> ids;
+  std::vector<std::array<int, 3>> points;
+  std::vector<std::array<int, 4>> quads;
+  std::vector<int> labels;
+  auto id = [&](const std::array<int, 3>& p) {
+    auto [it, fresh] = ids.emplace(p, static_cast<int>(points.size()));
+    if (fresh) points.push_back(p);
+    return it->second;
+  };
+  for (int k = 0; k < v.dims.z(); ++k)
+    for (int j = 0; j < v.dims.y(); ++j)
+      for (int i = 0; i < v.dims.x(); ++i) {
+        if (!v.at(i, j, k)) continue;
+        for (int d = 0; d < 6; ++d) {
+          if (v.at(i + kFace[d][0], j + kFace[d][1], k + kFace[d][2])) continue;
+          const int a = d / 2, b = (a + 1) % 3, c = (a + 2) % 3;
+          std::array<int, 3> base = {i, j, k};
+          if (d % 2 == 0) base[a] += 1;
+          std::array<std::array<int, 3>, 4> corner;
+          const int ob[4] = {0, 1, 1, 0}, oc[4] = {0, 0, 1, 1};
+          for (int n = 0; n < 4; ++n) {
+            corner[n] = base;
+            corner[n][b] += ob[n];
+            corner[n][c] += oc[n];
+          }
+          if (d % 2 == 1) std::swap(corner[1], corner[3]);
+          quads.push_back({id(corner[0]), id(corner[1]), id(corner[2]), id(corner[3])});
+          labels.push_back(axis_label(a, d % 2 == 0 ? 1 : -1));
+        }
+      }
+  VoxelBoundary out;
+  out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t p = 0; p < points.size(); ++p)
+    out.V.row(static_cast<Eigen::Index>(p)) =
+        (v.origin + v.cell * Eigen::Vector3d(points[p][0], points[p][1], points[p][2])).transpose();
+  out.Q.resize(static_cast<Eigen::Index>(quads.size()), 4);
+  out.axis.resize(static_cast<Eigen::Index>(quads.size()));
+  for (size_t q = 0; q < quads.size(); ++q) {
+    for (int n = 0; n < 4; ++n) out.Q(static_cast<Eigen::Index>(q), n) = quads[q][n];
+    out.axis[static_cast<Eigen::Index>(q)] = labels[q];
+  }
+  return out;
+}
+
+int quad_genus(const Eigen::MatrixX4i& Q) {
+  std::vector<std::pair<int, int>> edges;
+  std::vector<int> vertices;
+  for (Eigen::Index q = 0; q < Q.rows(); ++q)
+    for (int n = 0; n < 4; ++n) {
+      edges.emplace_back(std::minmax(Q(q, n), Q(q, (n + 1) % 4)));
+      vertices.push_back(Q(q, n));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::sort(vertices.begin(), vertices.end());
+  const long long E = std::unique(edges.begin(), edges.end()) - edges.begin();
+  const long long V = std::unique(vertices.begin(), vertices.end()) - vertices.begin();
+  const long long chi = V - E + Q.rows();
+  return static_cast<int>((2 - chi) / 2);
+}
+
+}  // namespace polyhex
