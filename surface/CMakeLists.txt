@@ -1,7 +1,8 @@
 add_library(polyhex_surface
   level_set.cpp
   voxel_set.cpp
-  polycube_domain.cpp)
+  polycube_domain.cpp
+  polycube_seed.cpp)
 add_library(polyhex::surface ALIAS polyhex_surface)
 target_link_libraries(polyhex_surface PUBLIC polyhex::io
   PRIVATE OpenVDB::openvdb TBB::tbb NLopt::nlopt_cxx)

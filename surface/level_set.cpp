@@ -2,6 +2,7 @@
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Composite.h>
+#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -83,14 +84,12 @@ void LevelSet::intersect(LevelSet&& other) { openvdb::tools::csgIntersection(*im
 
 double LevelSet::voxel_size() const { return impl_->grid->voxelSize()[0]; }
 
-std::vector<char> LevelSet::sample_inside(const Eigen::Vector3i& first, const Eigen::Vector3i& dims) const {
-  std::vector<char> out(static_cast<size_t>(dims.cast<long long>().prod()), 0);
-  auto acc = impl_->grid->getConstAccessor();
-  size_t n = 0;
-  for (int k = 0; k < dims.z(); ++k)
-    for (int j = 0; j < dims.y(); ++j)
-      for (int i = 0; i < dims.x(); ++i)
-        out[n++] = acc.getValue(openvdb::Coord(first.x() + i, first.y() + j, first.z() + k)) < 0;
+Eigen::VectorXd LevelSet::sample(const Eigen::MatrixX3d& points) const {
+  Eigen::VectorXd out(points.rows());
+  openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
+      impl_->grid->getConstAccessor(), impl_->grid->transform());
+  for (Eigen::Index p = 0; p < points.rows(); ++p)
+    out[p] = sampler.wsSample(openvdb::Vec3d(points(p, 0), points(p, 1), points(p, 2)));
   return out;
 }
 

@@ -3,7 +3,6 @@
 // function or a closed surface, combined by CSG, and meshed back to a closed triangle surface.
 #include <functional>
 #include <memory>
-#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -34,9 +33,9 @@ class LevelSet {
   void intersect(LevelSet&& other);
 
   double voxel_size() const;
-  /// Inside flags (value < 0) at the voxel centres first + (i, j, k), 0 <= (i, j, k) < dims, in the
-  /// order i + dims.x (j + dims.y k); the centre of voxel index n lies at world n * voxel_size().
-  std::vector<char> sample_inside(const Eigen::Vector3i& first, const Eigen::Vector3i& dims) const;
+  /// Trilinearly interpolated values at world positions (#P x 3): the signed distance within the
+  /// narrow band, +-(band width) beyond it.
+  Eigen::VectorXd sample(const Eigen::MatrixX3d& points) const;
   /// Number of voxels inside the solid (value < 0), narrow band and interior tiles included.
   long long interior_voxel_count() const;
   /// The zero level set as a closed, outward triangle surface (quads split along their shorter

@@ -236,8 +236,7 @@ class LayoutBuilder {
     d.V.resize(static_cast<Eigen::Index>(corners.size()), 3);
     for (size_t i = 0; i < corners.size(); ++i) {
       d.lattice.row(static_cast<Eigen::Index>(i)) << corners[i][0], corners[i][1], corners[i][2];
-      d.V.row(static_cast<Eigen::Index>(i)) =
-          (v_.origin + v_.cell * Eigen::Vector3d(corners[i][0], corners[i][1], corners[i][2])).transpose();
+      d.V.row(static_cast<Eigen::Index>(i)) = v_.lattice_point(corners[i][0], corners[i][1], corners[i][2]).transpose();
     }
     d.Q.resize(static_cast<Eigen::Index>(facets.size()), 4);
     d.axis.resize(static_cast<Eigen::Index>(facets.size()));

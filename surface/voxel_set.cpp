@@ -14,30 +14,42 @@ namespace polyhex {
 
 long long VoxelSet::count() const { return std::count(inside.begin(), inside.end(), 1); }
 
-VoxelSet voxelize(const TriMesh& surface, double cell) {
-  if (!(cell > 0)) throw InvalidInput("voxelize: cell size must be positive");
-  const Eigen::Vector3d lo = surface.V.colwise().minCoeff(), hi = surface.V.colwise().maxCoeff();
-  // Cells are the lattice cubes [n, n+1] * cell. OpenVDB samples at n * cell, so it samples the
-  // surface shifted by half a cell: sample n is then the centre of cell n.
-  const Eigen::Vector3i first = (lo / cell).array().floor().cast<int>() - 1;
-  const Eigen::Vector3i last = (hi / cell).array().ceil().cast<int>();
+VoxelSet VoxelSet::uniform(const Eigen::Vector3i& n, const Eigen::Vector3d& origin, double cell) {
   VoxelSet v;
-  v.dims = last - first + Eigen::Vector3i::Ones();
-  if (v.dims.cast<double>().prod() > double(1 << 27))
-    throw InvalidInput("voxelize: " + std::to_string(v.dims.x()) + " x " + std::to_string(v.dims.y()) + " x " +
-                       std::to_string(v.dims.z()) + " cells is too fine a grid");
-  v.cell = cell;
-  v.origin = first.cast<double>() * cell;
-  TriMesh shifted = surface;
-  shifted.V.rowwise() -= Eigen::RowVector3d::Constant(0.5 * cell);
-  v.inside = LevelSet::from_surface(shifted, cell).sample_inside(first, v.dims);
-  // Keep the outermost layer empty whatever the samples say.
-  for (int k = 0; k < v.dims.z(); ++k)
-    for (int j = 0; j < v.dims.y(); ++j)
-      for (int i = 0; i < v.dims.x(); ++i)
-        if (i == 0 || j == 0 || k == 0 || i == v.dims.x() - 1 || j == v.dims.y() - 1 || k == v.dims.z() - 1)
-          v.set(i, j, k, false);
+  v.dims = n;
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i <= n[a]; ++i) v.planes[a].push_back(origin[a] + cell * i);
+  v.inside.assign(static_cast<size_t>(n.cast<long long>().prod()), 0);
   return v;
+}
+
+VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, double cell) {
+  if (!(cell > 0) || box.isEmpty()) throw InvalidInput("voxelize: cell size must be positive and the box non-empty");
+  const Eigen::Vector3i first = (box.min() / cell).array().floor().cast<int>() - 1;
+  const Eigen::Vector3i last = (box.max() / cell).array().ceil().cast<int>();
+  const Eigen::Vector3i dims = last - first + Eigen::Vector3i::Ones();
+  if (dims.cast<double>().prod() > double(1 << 27))
+    throw InvalidInput("voxelize: " + std::to_string(dims.x()) + " x " + std::to_string(dims.y()) + " x " +
+                       std::to_string(dims.z()) + " cells is too fine a grid");
+  VoxelSet v = VoxelSet::uniform(dims, first.cast<double>() * cell, cell);
+  Eigen::MatrixX3d centres(static_cast<Eigen::Index>(v.inside.size()), 3);
+  for (int k = 0; k < dims.z(); ++k)
+    for (int j = 0; j < dims.y(); ++j)
+      for (int i = 0; i < dims.x(); ++i)
+        centres.row(v.index(i, j, k)) = ((first + Eigen::Vector3i(i, j, k)).cast<double>().array() + 0.5) * cell;
+  const Eigen::VectorXd d = distance.sample(centres);
+  for (int k = 0; k < dims.z(); ++k)
+    for (int j = 0; j < dims.y(); ++j)
+      for (int i = 0; i < dims.x(); ++i) {
+        const bool border = i == 0 || j == 0 || k == 0 || i == dims.x() - 1 || j == dims.y() - 1 || k == dims.z() - 1;
+        v.set(i, j, k, !border && d[v.index(i, j, k)] < 0);  // the outermost layer stays empty
+      }
+  return v;
+}
+
+VoxelSet voxelize(const TriMesh& surface, double cell) {
+  const Eigen::AlignedBox3d box(surface.V.colwise().minCoeff().transpose(), surface.V.colwise().maxCoeff().transpose());
+  return voxelize(LevelSet::from_surface(surface, 0.25 * cell), box, cell);
 }
 
 namespace {
@@ -192,8 +204,7 @@ VoxelBoundary voxel_boundary(const VoxelSet& v) {
   VoxelBoundary out;
   out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (size_t p = 0; p < points.size(); ++p)
-    out.V.row(static_cast<Eigen::Index>(p)) =
-        (v.origin + v.cell * Eigen::Vector3d(points[p][0], points[p][1], points[p][2])).transpose();
+    out.V.row(static_cast<Eigen::Index>(p)) = v.lattice_point(points[p][0], points[p][1], points[p][2]).transpose();
   out.Q.resize(static_cast<Eigen::Index>(quads.size()), 4);
   out.axis.resize(static_cast<Eigen::Index>(quads.size()));
   for (size_t q = 0; q < quads.size(); ++q) {

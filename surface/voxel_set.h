@@ -1,7 +1,11 @@
 #pragma once
-// Voxel sets on an integer lattice: the seed of the polycube domain. Cell (i, j, k) is the cube
-// origin + cell * ([i, i+1] x [j, j+1] x [k, k+1]); lattice points are its corners.
+// Voxel sets on a rectilinear lattice: the seed of the polycube domain. Cell (i, j, k) is the box
+// [X[i], X[i+1]] x [Y[j], Y[j+1]] x [Z[k], Z[k+1]] between the lattice planes of each axis;
+// lattice points are its corners. The planes start uniform and are removed by simplification.
+#include <array>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "core/mesh.h"
 
@@ -9,9 +13,13 @@ namespace polyhex {
 
 struct VoxelSet {
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();  ///< cells per axis; the outermost layer is kept empty
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< world position of lattice point (0, 0, 0)
-  double cell = 1;                                   ///< edge length of a cell
-  std::vector<char> inside;                          ///< dims.prod() flags, index i + dims.x (j + dims.y k)
+  std::array<std::vector<double>, 3> planes;  ///< per axis dims[a] + 1 increasing coordinates
+  std::vector<char> inside;                   ///< dims.prod() flags, index i + dims.x (j + dims.y k)
+
+  /// An empty set of n cells per axis, unit cells from the origin.
+  static VoxelSet uniform(const Eigen::Vector3i& n, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero(),
+                          double cell = 1.0);
+  Eigen::Vector3d lattice_point(int i, int j, int k) const { return {planes[0][i], planes[1][j], planes[2][k]}; }
 
   long long index(int i, int j, int k) const { return i + static_cast<long long>(dims.x()) * (j + static_cast<long long>(dims.y()) * k); }
   /// False outside the grid.
@@ -22,9 +30,13 @@ struct VoxelSet {
   long long count() const;
 };
 
-/// Cells whose centre lies inside the closed, outward `surface`, on a lattice of spacing `cell`
-/// aligned with the coordinate axes, with one empty layer all around.
+class LevelSet;
+
+/// Cells whose centre lies inside the solid (negative `distance`), on the lattice of spacing `cell`
+/// through the origin, covering `box` with one empty layer all around.
 /// @throws InvalidInput for cell <= 0 or a grid above 2^27 cells.
+VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, double cell);
+/// The same for a closed, outward surface, through a level set of a quarter cell.
 VoxelSet voxelize(const TriMesh& surface, double cell);
 
 /// What repair_topology changed.

@@ -55,9 +55,7 @@ TEST(PolycubeDomain, BoxIsItsOwnPolycube) {
 
 TEST(PolycubeDomain, LShapeIsCutIntoConformingRectangles) {
   // An L-prism of cells: the top and bottom L faces each need one cut; the cut reaches a side.
-  VoxelSet v;
-  v.dims = Eigen::Vector3i(5, 5, 3);
-  v.inside.assign(75, 0);
+  VoxelSet v = VoxelSet::uniform(Eigen::Vector3i(5, 5, 3));
   for (int i = 1; i <= 3; ++i) v.set(i, 1, 1, true);
   for (int j = 2; j <= 3; ++j) v.set(1, j, 1, true);
   ASSERT_TRUE(is_well_composed(v));
@@ -72,9 +70,7 @@ TEST(PolycubeDomain, LShapeIsCutIntoConformingRectangles) {
 }
 
 TEST(PolycubeDomain, RepairRemovesEdgeContactsAndCavities) {
-  VoxelSet v;
-  v.dims = Eigen::Vector3i(6, 6, 6);
-  v.inside.assign(216, 0);
+  VoxelSet v = VoxelSet::uniform(Eigen::Vector3i(6, 6, 6));
   v.set(1, 1, 1, true);
   v.set(2, 2, 1, true);  // touches the first along an edge only
   v.set(4, 4, 4, true);  // a second component
@@ -84,9 +80,7 @@ TEST(PolycubeDomain, RepairRemovesEdgeContactsAndCavities) {
   EXPECT_EQ(r.components_removed, 2);  // before the bridge, (1,1,1) and (2,2,1) are apart too
   EXPECT_FALSE(v.at(4, 4, 4));
 
-  VoxelSet hollow;
-  hollow.dims = Eigen::Vector3i(7, 7, 7);
-  hollow.inside.assign(343, 0);
+  VoxelSet hollow = VoxelSet::uniform(Eigen::Vector3i(7, 7, 7));
   for (int k = 1; k <= 5; ++k)
     for (int j = 1; j <= 5; ++j)
       for (int i = 1; i <= 5; ++i) hollow.set(i, j, k, !(i == 3 && j == 3 && k == 3));

@@ -1,0 +1,92 @@
+#include "surface/polycube_seed.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "core/error.h"
+#include "examples/example_solids.h"
+#include "io/surface_io.h"
+#include "support/test_support.h"
+
+namespace polyhex {
+namespace {
+
+Eigen::Matrix3d rotation() {
+  return (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+TEST(PolycubeSeed, FrameNormalizesAndAlignsWithPrincipalAxes) {
+  TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 2, 1));
+  box.V = (box.V * rotation().transpose()).rowwise() + Eigen::RowVector3d(5, -2, 7);
+  const Frame f = normalizing_frame(box, true);
+  const Eigen::MatrixX3d L = f.to_local(box.V);
+  EXPECT_LT((f.to_world(L) - box.V).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::Vector3d extent = L.colwise().maxCoeff() - L.colwise().minCoeff();
+  EXPECT_NEAR(extent.x(), 1.0, 1e-9);
+  EXPECT_NEAR(extent.y(), 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(extent.z(), 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(f.R.determinant(), 1.0, 1e-12);
+}
+
+TEST(PolycubeSeed, RotatedBoxAndSphereBecomeCubes) {
+  TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 2, 1));
+  box.V = box.V * rotation().transpose();
+  for (const TriMesh& s : {box, make_example("sphere", {48})}) {
+    const PolycubeSeed seed = seed_polycube(s, 0, {8});
+    EXPECT_EQ(seed.domain.V.rows(), 8);
+    EXPECT_EQ(seed.domain.Q.rows(), 6);
+    EXPECT_EQ(seed.domain.genus, 0);
+  }
+}
+
+// Either a polycube of the genus within the budget, or MeshingError naming a larger corner count.
+void expect_seed_or_refusal(const std::string& name, const TriMesh& s, int genus, int budget, bool must_fit) {
+  SCOPED_TRACE(name + " budget " + std::to_string(budget));
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const PolycubeSeed seed = seed_polycube(s, genus, {budget});
+    EXPECT_LE(seed.domain.V.rows(), budget);
+    EXPECT_EQ(seed.domain.genus, genus);
+    EXPECT_EQ(seed.domain.V.rows() - seed.domain.E.rows() + seed.domain.Q.rows(), 2 - 2 * genus);
+    EXPECT_EQ(quad_genus(voxel_boundary(seed.voxels).Q), genus);
+    std::cout << name << " budget " << budget << ": " << seed.cells << " cells, corners " << seed.corners_before
+              << " -> " << seed.domain.V.rows() << ", " << seed.domain.Q.rows() << " facets, "
+              << seed.planes_removed << " planes removed, volume error " << seed.volume_error << ", "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+  } catch (const MeshingError& e) {
+    EXPECT_FALSE(must_fit) << e.what();
+    const std::string msg = e.what();
+    const auto at = msg.find("the smallest has ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    EXPECT_GT(std::stoi(msg.substr(at + 17)), budget) << msg;
+    std::cout << name << " budget " << budget << ": " << msg << "\n";
+  }
+}
+
+TEST(PolycubeSeed, ExamplesFitOrSayWhatWouldFit) {
+  expect_seed_or_refusal("lblock", make_example("lblock", {48}), 0, 20, true);
+  expect_seed_or_refusal("sphere", make_example("sphere", {48}), 0, 60, true);
+  expect_seed_or_refusal("torus", make_example("torus", {48}), 1, 60, true);
+  expect_seed_or_refusal("torus", make_example("torus", {48}), 1, 20, false);  // a genus-1 polycube has 32 or more
+  expect_seed_or_refusal("bracket", make_example("bracket", {48}), 2, 60, false);
+}
+
+TEST(PolycubeSeed, RealMeshesFitOrSayWhatWouldFit) {
+  POLYHEX_REQUIRE_SHARED();
+  const std::tuple<const char*, int, bool> meshes[] = {
+      {"spot.obj", 0, true},         {"goathead.obj", 0, true}, {"horse.off", 0, true},    {"max-planck.obj", 0, true},
+      {"fandisk.obj", 0, true},     {"bunny.obj", 0, true},     {"armadillo.obj", 0, true}, {"kitten.obj", 1, true},
+      {"rockerarm.obj", 1, true},    {"two-torus.off", 2, true}, {"3holes.off", 3, false}};
+  for (const auto& [m, genus, fits] : meshes) {
+    const TriMesh s = read_surface(test::shared_mesh(m));
+    expect_seed_or_refusal(m, s, genus, 60, fits);
+    if (genus == 0) expect_seed_or_refusal(m, s, genus, 20, true);
+  }
+}
+
+}  // namespace
+}  // namespace polyhex
