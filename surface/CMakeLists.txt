@@ -2,7 +2,10 @@ add_library(polyhex_surface
   level_set.cpp
   voxel_set.cpp
   polycube_domain.cpp
-  polycube_seed.cpp)
+  polycube_seed.cpp
+  surface_layout.cpp
+  patch_map.cpp
+  polycube_map.cpp)
 add_library(polyhex::surface ALIAS polyhex_surface)
 target_link_libraries(polyhex_surface PUBLIC polyhex::io
   PRIVATE OpenVDB::openvdb TBB::tbb NLopt::nlopt_cxx)

@@ -1,0 +1,163 @@
+#include "patch_map.h"
+
+#include <Eigen/SVD>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <unordered_map>
+
+#include "core/axis.h"
+#include "core/cholesky_solver.h"
+#include "core/error.h"
+
+namespace polyhex {
+namespace {
+
+double cot(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& o) {
+  const Eigen::Vector3d u = a - o, v = b - o;
+  return u.dot(v) / std::max(u.cross(v).norm(), 1e-300);
+}
+
+bool folded(const Eigen::MatrixX3d& U, const Eigen::MatrixX3i& F, const std::vector<int>& tris, const Eigen::Vector3d& n) {
+  for (int t : tris) {
+    const Eigen::Vector3d a = U.row(F(t, 0)), b = U.row(F(t, 1)), c = U.row(F(t, 2));
+    if ((b - a).cross(c - a).dot(n) <= 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d) {
+  const TriMesh& m = layout.mesh;
+  const Eigen::Index nv = m.V.rows();
+  PatchMapResult out;
+  out.U = Eigen::MatrixX3d::Constant(nv, 3, std::numeric_limits<double>::quiet_NaN());
+  std::vector<char> fixed(nv, 0);
+  // Boundary: every path by arc length onto its edge.
+  for (Eigen::Index e = 0; e < d.E.rows(); ++e) {
+    const auto& p = layout.paths[e];
+    std::vector<double> s(p.size(), 0.0);
+    for (size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (m.V.row(p[i]) - m.V.row(p[i - 1])).norm();
+    const Eigen::RowVector3d A = d.V.row(d.E(e, 0)), B = d.V.row(d.E(e, 1));
+    for (size_t i = 0; i < p.size(); ++i) {
+      const double t = s.back() > 0 ? s[i] / s.back() : double(i) / double(p.size() - 1);
+      out.U.row(p[i]) = (1 - t) * A + t * B;
+      fixed[p[i]] = 1;
+    }
+  }
+  std::vector<std::vector<int>> tris(d.Q.rows());
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) tris[layout.face_patch[f]].push_back(static_cast<int>(f));
+  for (Eigen::Index q = 0; q < d.Q.rows(); ++q) {
+    std::unordered_map<int, int> local;
+    std::vector<int> interior;
+    for (int t : tris[q])
+      for (int k = 0; k < 3; ++k) {
+        const int v = m.F(t, k);
+        if (!fixed[v] && local.emplace(v, static_cast<int>(interior.size())).second) interior.push_back(v);
+      }
+    if (interior.empty()) continue;
+    const Eigen::Vector3d normal = label_normal(d.axis[q]);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      // Edge weights of the patch: cotangent, or clamped positive on the second attempt.
+      std::vector<Eigen::Triplet<double>> trip;
+      Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(interior.size()), 3);
+      std::vector<std::array<double, 3>> w(tris[q].size());
+      double mean = 0;
+      for (size_t i = 0; i < tris[q].size(); ++i) {
+        const int t = tris[q][i];
+        for (int k = 0; k < 3; ++k) {
+          const int a = m.F(t, (k + 1) % 3), b = m.F(t, (k + 2) % 3), o = m.F(t, k);
+          w[i][k] = 0.5 * cot(m.V.row(a), m.V.row(b), m.V.row(o));
+          mean += std::abs(w[i][k]);
+        }
+      }
+      mean /= std::max<double>(1.0, 3.0 * tris[q].size());
+      for (size_t i = 0; i < tris[q].size(); ++i) {
+        const int t = tris[q][i];
+        for (int k = 0; k < 3; ++k) {
+          const int a = m.F(t, (k + 1) % 3), b = m.F(t, (k + 2) % 3);
+          const double wk = attempt == 0 ? w[i][k] : std::max(w[i][k], 1e-3 * mean);
+          for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+            if (fixed[x]) continue;
+            const int ix = local.at(x);
+            trip.emplace_back(ix, ix, wk);
+            if (fixed[y]) B.row(ix) += wk * out.U.row(y);
+            else trip.emplace_back(ix, local.at(y), -wk);
+          }
+        }
+      }
+      Eigen::SparseMatrix<double> L(static_cast<Eigen::Index>(interior.size()), static_cast<Eigen::Index>(interior.size()));
+      L.setFromTriplets(trip.begin(), trip.end());
+      Eigen::MatrixXd X;
+      try {
+        X = CholeskySolver(L).solve(B);
+      } catch (const SolverError&) {
+        if (attempt == 0) continue;
+        throw;
+      }
+      // The facet plane coordinate is constant; keep it exact.
+      const int a = label_axis(d.axis[q]);
+      for (size_t i = 0; i < interior.size(); ++i) {
+        out.U.row(interior[i]) = X.row(static_cast<Eigen::Index>(i));
+        out.U(interior[i], a) = d.V(d.Q(q, 0), a);
+      }
+      if (!folded(out.U, m.F, tris[q], normal)) break;
+      if (attempt == 0) ++out.positive_weight_patches;
+      else throw MeshingError("patch map: facet " + std::to_string(q) + " folds even with positive weights");
+    }
+  }
+  return out;
+}
+
+int flipped_triangles(const SurfaceLayout& layout, const PolycubeDomain& d, const Eigen::MatrixX3d& U) {
+  int n = 0;
+  const auto& F = layout.mesh.F;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const Eigen::Vector3d a = U.row(F(t, 0)), b = U.row(F(t, 1)), c = U.row(F(t, 2));
+    if ((b - a).cross(c - a).dot(label_normal(d.axis[layout.face_patch[t]])) <= 0) ++n;
+  }
+  return n;
+}
+
+Distortion map_distortion(const TriMesh& s, const Eigen::MatrixX3d& U) {
+  const Eigen::Index nf = s.F.rows();
+  Distortion out;
+  out.per_triangle_angle.resize(nf);
+  out.per_triangle_area.resize(nf);
+  double area_s = 0, area_u = 0;
+  for (Eigen::Index t = 0; t < nf; ++t) {
+    area_s += 0.5 * (s.V.row(s.F(t, 1)) - s.V.row(s.F(t, 0))).cross(s.V.row(s.F(t, 2)) - s.V.row(s.F(t, 0))).norm();
+    area_u += 0.5 * (U.row(s.F(t, 1)) - U.row(s.F(t, 0))).cross(U.row(s.F(t, 2)) - U.row(s.F(t, 0))).norm();
+  }
+  const double scale = area_u > 0 ? std::sqrt(area_s / area_u) : 1.0;
+  // A triangle in its own plane: (|e1|, 0) and (e2.x, e2.y).
+  auto frame = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const Eigen::Vector3d e1 = b - a, e2 = c - a;
+    const Eigen::Vector3d x = e1.normalized(), y = e1.cross(e2).cross(e1).normalized();
+    Eigen::Matrix2d M;
+    M << e1.norm(), e2.dot(x), 0, e2.dot(y);
+    return M;
+  };
+  double wsum = 0;
+  for (Eigen::Index t = 0; t < nf; ++t) {
+    const Eigen::Vector3d a = s.V.row(s.F(t, 0)), b = s.V.row(s.F(t, 1)), c = s.V.row(s.F(t, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    const Eigen::Matrix2d X = frame(a, b, c);
+    const Eigen::Matrix2d Y = frame(scale * U.row(s.F(t, 0)).transpose(), scale * U.row(s.F(t, 1)).transpose(),
+                                    scale * U.row(s.F(t, 2)).transpose());
+    const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix2d>(Y * X.inverse()).singularValues();
+    if (!(A > 0) || !(sv[1] > 0) || !sv.allFinite()) {
+      out.per_triangle_angle[t] = out.per_triangle_area[t] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    out.per_triangle_angle[t] = 0.5 * (sv[0] / sv[1] + sv[1] / sv[0]);
+    out.per_triangle_area[t] = 0.5 * (sv[0] * sv[1] + 1 / (sv[0] * sv[1]));
+    out.angle += A * out.per_triangle_angle[t];
+    out.area += A * out.per_triangle_area[t];
+    wsum += A;
+  }
+  if (wsum > 0) out.angle /= wsum, out.area /= wsum;
+  return out;
+}
+
+}  // namespace polyhex

@@ -1,0 +1,33 @@
+#pragma once
+// The map of every surface patch onto its polycube facet.
+#include "core/mesh.h"
+#include "surface/polycube_domain.h"
+#include "surface/surface_layout.h"
+
+namespace polyhex {
+
+struct PatchMapResult {
+  Eigen::MatrixX3d U;            ///< #V image of every layout vertex, on the domain
+  int positive_weight_patches = 0;  ///< patches where the cotangent map folded and positive weights replaced it
+};
+
+/// Each path is mapped to its polycube edge by arc length; the interior of each patch by a discrete
+/// harmonic map onto its rectangle (cotangent weights, one CHOLMOD factorization per patch, the
+/// coordinates solved together). A patch whose cotangent map folds a triangle is mapped again with
+/// the cotangent weights clamped positive, which is bijective onto the convex rectangle (Floater
+/// 2003; the layout leaves no edge between two boundary vertices inside a patch).
+/// @throws MeshingError if a triangle is still folded (a bug).
+PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& domain);
+
+/// Triangles whose image is degenerate or faces against their facet's outward axis.
+int flipped_triangles(const SurfaceLayout& layout, const PolycubeDomain& domain, const Eigen::MatrixX3d& U);
+
+/// Area-weighted means of the Tarini et al. distortions of CONTRACT.md, the domain scaled to the
+/// surface's area; per-triangle values in `angle` and `area` when given.
+struct Distortion {
+  double angle = 0, area = 0;
+  Eigen::VectorXd per_triangle_angle, per_triangle_area;
+};
+Distortion map_distortion(const TriMesh& surface, const Eigen::MatrixX3d& U);
+
+}  // namespace polyhex

@@ -1,0 +1,476 @@
+#include "surface_layout.h"
+
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/error.h"
+
+namespace polyhex {
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+uint64_t key(int a, int b) { return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b); }
+uint64_t ukey(int a, int b) { return a < b ? key(a, b) : key(b, a); }
+
+// A triangle mesh that can split edges and faces, with directed-edge lookup for one-rings.
+class EditableMesh {
+ public:
+  explicit EditableMesh(const TriMesh& m) {
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v) V.push_back(m.V.row(v).transpose());
+    vface.assign(V.size(), -1);
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) add_face(m.F(f, 0), m.F(f, 1), m.F(f, 2));
+  }
+
+  std::vector<Vec> V;
+  std::vector<std::array<int, 3>> F;
+  std::vector<int> vface;
+
+  int face_of(int a, int b) const {
+    auto it = half_.find(key(a, b));
+    return it == half_.end() ? -1 : it->second;
+  }
+  int add_face(int a, int b, int c) {
+    F.push_back({-1, -1, -1});
+    set_face(static_cast<int>(F.size()) - 1, a, b, c);
+    return static_cast<int>(F.size()) - 1;
+  }
+  void set_face(int f, int a, int b, int c) {
+    auto& t = F[f];
+    if (t[0] >= 0)
+      for (int k = 0; k < 3; ++k) {
+        auto it = half_.find(key(t[k], t[(k + 1) % 3]));
+        if (it != half_.end() && it->second == f) half_.erase(it);
+      }
+    t = {a, b, c};
+    for (int k = 0; k < 3; ++k) {
+      half_[key(t[k], t[(k + 1) % 3])] = f;
+      vface[t[k]] = f;
+    }
+  }
+  int add_vertex(const Vec& p) {
+    V.push_back(p);
+    vface.push_back(-1);
+    return static_cast<int>(V.size()) - 1;
+  }
+  static int third(const std::array<int, 3>& t, int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (t[k] != a && t[k] != b) return t[k];
+    return -1;
+  }
+  bool has_edge(int a, int b) const { return face_of(a, b) >= 0 || face_of(b, a) >= 0; }
+  // Splits edge (a, b) at p (on the edge); returns the new vertex.
+  int split_edge(int a, int b, const Vec& p) {
+    const int f1 = face_of(a, b), f2 = face_of(b, a);
+    const int m = add_vertex(p);
+    if (f1 >= 0) {
+      const int c = third(F[f1], a, b);
+      set_face(f1, a, m, c);
+      add_face(m, b, c);
+    }
+    if (f2 >= 0) {
+      const int d = third(F[f2], a, b);
+      set_face(f2, b, m, d);
+      add_face(m, a, d);
+    }
+    return m;
+  }
+  int split_edge(int a, int b) { return split_edge(a, b, 0.5 * (V[a] + V[b])); }
+  int split_face(int f, const Vec& p) {
+    const auto [a, b, c] = F[f];
+    const int m = add_vertex(p);
+    set_face(f, a, b, m);
+    add_face(b, c, m);
+    add_face(c, a, m);
+    return m;
+  }
+  // Neighbours of v, counter-clockwise seen from outside (for a triangle (v, a, b): a, then b).
+  std::vector<int> ring(int v) const {
+    std::vector<int> out;
+    const auto& t = F[vface[v]];
+    const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+    const int start = t[(k + 1) % 3];
+    int cur = start;
+    do {
+      out.push_back(cur);
+      const int f = face_of(v, cur);
+      if (f < 0 || out.size() > 10000) throw MeshingError("surface layout: the mesh is not a closed manifold");
+      cur = third(F[f], v, cur);
+    } while (cur != start);
+    return out;
+  }
+
+ private:
+  std::unordered_map<uint64_t, int> half_;
+};
+
+// Closest point of triangle abc to p, as barycentric coordinates (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_barycentric(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
+  const Vec ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
+  const Vec bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return {1 - v, v, 0};
+  }
+  const Vec cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return {1 - w, 0, w};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0, 1 - w, w};
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return {1 - v - w, v, w};
+}
+
+class Tracer {
+ public:
+  Tracer(const TriMesh& surface, const PolycubeDomain& d) : m_(surface), d_(d) {}
+
+  SurfaceLayout run() {
+    insert_corners();
+    build_rotations();
+    paths_.assign(d_.E.rows(), {});
+    for (int e : tracing_order()) trace(e);
+    SurfaceLayout out;
+    out.face_patch = verify();
+    out.mesh.V.resize(static_cast<Eigen::Index>(m_.V.size()), 3);
+    for (size_t v = 0; v < m_.V.size(); ++v) out.mesh.V.row(static_cast<Eigen::Index>(v)) = m_.V[v].transpose();
+    out.mesh.F.resize(static_cast<Eigen::Index>(m_.F.size()), 3);
+    for (size_t f = 0; f < m_.F.size(); ++f)
+      out.mesh.F.row(static_cast<Eigen::Index>(f)) << m_.F[f][0], m_.F[f][1], m_.F[f][2];
+    out.corner_vertex = Eigen::Map<Eigen::VectorXi>(corner_vertex_.data(), static_cast<Eigen::Index>(corner_vertex_.size()));
+    out.paths = paths_;
+    out.split_edges = split_edges_;
+    out.split_faces = split_faces_;
+    return out;
+  }
+
+ private:
+  void insert_corners() {
+    const int nc = static_cast<int>(d_.V.rows());
+    corner_of_.assign(m_.V.size(), -1);
+    for (int c = 0; c < nc; ++c) {
+      const Vec p = d_.V.row(c).transpose();
+      int best_f = -1;
+      double best = std::numeric_limits<double>::infinity();
+      Eigen::Vector3d best_bary;
+      for (size_t f = 0; f < m_.F.size(); ++f) {
+        const auto& t = m_.F[f];
+        const Eigen::Vector3d w = closest_barycentric(p, m_.V[t[0]], m_.V[t[1]], m_.V[t[2]]);
+        const double dist = (w[0] * m_.V[t[0]] + w[1] * m_.V[t[1]] + w[2] * m_.V[t[2]] - p).squaredNorm();
+        if (dist < best) best = dist, best_f = static_cast<int>(f), best_bary = w;
+      }
+      const auto t = m_.F[best_f];
+      const Vec q = best_bary[0] * m_.V[t[0]] + best_bary[1] * m_.V[t[1]] + best_bary[2] * m_.V[t[2]];
+      // Snap near a vertex or an edge: no sliver triangles around corners.
+      constexpr double snap = 0.1;
+      int v = -1;
+      const int big = static_cast<int>(std::max_element(best_bary.data(), best_bary.data() + 3) - best_bary.data());
+      if (best_bary[big] > 1 - snap && corner_of_[t[big]] < 0) {
+        v = t[big];
+      } else {
+        const int small = static_cast<int>(std::min_element(best_bary.data(), best_bary.data() + 3) - best_bary.data());
+        if (best_bary[small] < snap) {
+          const int a = t[(small + 1) % 3], b = t[(small + 2) % 3];
+          const double s = best_bary[(small + 2) % 3] / (best_bary[(small + 1) % 3] + best_bary[(small + 2) % 3]);
+          v = m_.split_edge(a, b, (1 - s) * m_.V[a] + s * m_.V[b]);
+          ++split_edges_;
+        } else {
+          v = m_.split_face(best_f, q);
+          ++split_faces_;
+        }
+        corner_of_.resize(m_.V.size(), -1);
+      }
+      corner_of_[v] = c;
+      corner_vertex_.push_back(v);
+    }
+    blocked_.assign(m_.V.size(), 0);
+    for (int v : corner_vertex_) blocked_[v] = 1;
+  }
+
+  // Domain edges around each corner, counter-clockwise seen from outside.
+  void build_rotations() {
+    std::map<std::pair<int, int>, int> edge_id;
+    for (Eigen::Index e = 0; e < d_.E.rows(); ++e) edge_id[{d_.E(e, 0), d_.E(e, 1)}] = static_cast<int>(e);
+    auto eid = [&](int a, int b) { return edge_id.at(std::minmax(a, b)); };
+    std::vector<std::map<int, int>> next(d_.V.rows());  // at corner c: neighbour corner -> next neighbour corner
+    for (Eigen::Index f = 0; f < d_.Q.rows(); ++f)
+      for (int k = 0; k < 4; ++k) {
+        const int p = d_.Q(f, (k + 3) % 4), c = d_.Q(f, k), n = d_.Q(f, (k + 1) % 4);
+        next[c][n] = p;  // for a CCW facet (p, c, n): around c, n then p
+      }
+    rotation_.assign(d_.V.rows(), {});
+    for (Eigen::Index c = 0; c < d_.V.rows(); ++c) {
+      const int start = next[c].begin()->first;
+      int cur = start;
+      do {
+        rotation_[c].push_back(eid(static_cast<int>(c), cur));
+        cur = next[c].at(cur);
+      } while (cur != start && rotation_[c].size() <= next[c].size());
+      if (rotation_[c].size() != next[c].size())
+        throw MeshingError("surface layout: the domain is not a manifold at corner " + std::to_string(c));
+    }
+  }
+
+  // A spanning tree of the domain graph, shortest edges first (Kruskal), then the other edges.
+  std::vector<int> tracing_order() const {
+    std::vector<int> order(d_.E.rows());
+    std::iota(order.begin(), order.end(), 0);
+    auto length = [&](int e) { return (m_.V[corner_vertex_[d_.E(e, 0)]] - m_.V[corner_vertex_[d_.E(e, 1)]]).norm(); };
+    std::sort(order.begin(), order.end(), [&](int x, int y) { return length(x) < length(y); });
+    std::vector<int> parent(d_.V.rows());
+    std::iota(parent.begin(), parent.end(), 0);
+    std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+    std::vector<int> tree, rest;
+    for (int e : order) {
+      const int a = find(d_.E(e, 0)), b = find(d_.E(e, 1));
+      if (a != b) {
+        parent[a] = b;
+        tree.push_back(e);
+      } else {
+        rest.push_back(e);
+      }
+    }
+    tree.insert(tree.end(), rest.begin(), rest.end());
+    return tree;
+  }
+
+  // The mesh neighbour through which the traced path of edge e leaves corner c.
+  int exit_neighbour(int e, int c) const {
+    const auto& p = paths_[e];
+    return d_.E(e, 0) == c ? p[1] : p[p.size() - 2];
+  }
+
+  // Mesh neighbours of corner c's vertex where the path of edge e may leave it: between the paths
+  // of the edges before and after e around c that are already traced.
+  std::vector<int> sector(int e, int c) const {
+    const int v = corner_vertex_[c];
+    const std::vector<int> ring = m_.ring(v);
+    const auto& rot = rotation_[c];
+    const int n = static_cast<int>(rot.size());
+    const int at = static_cast<int>(std::find(rot.begin(), rot.end(), e) - rot.begin());
+    int pred = -1, succ = -1;
+    for (int s = 1; s < n && pred < 0; ++s)
+      if (!paths_[rot[(at - s + n) % n]].empty()) pred = rot[(at - s + n) % n];
+    for (int s = 1; s < n && succ < 0; ++s)
+      if (!paths_[rot[(at + s) % n]].empty()) succ = rot[(at + s) % n];
+    if (pred < 0) return ring;
+    const int r = static_cast<int>(ring.size());
+    const int from = static_cast<int>(std::find(ring.begin(), ring.end(), exit_neighbour(pred, c)) - ring.begin());
+    const int to = static_cast<int>(std::find(ring.begin(), ring.end(), exit_neighbour(succ, c)) - ring.begin());
+    std::vector<int> out;
+    for (int s = 1; s < r; ++s) {
+      const int i = (from + s) % r;
+      if (i == to) break;
+      out.push_back(ring[i]);
+    }
+    return out;
+  }
+
+  // Splits the non-path edges joining two blocked vertices around v, so free vertices separate
+  // paths and corners have room for the paths still to leave them.
+  void make_room(int v) {
+    for (int w : m_.ring(v))
+      if (blocked_[w] && !path_edges_.count(ukey(v, w))) split_free(v, w);
+    // Link edges of v whose ends are both blocked (the sector between two paths has no free vertex).
+    const std::vector<int> ring = m_.ring(v);
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const int a = ring[i], b = ring[(i + 1) % ring.size()];
+      if (blocked_[a] && blocked_[b] && !path_edges_.count(ukey(a, b)) && m_.has_edge(a, b)) split_free(a, b);
+    }
+  }
+
+  void split_free(int a, int b) {
+    m_.split_edge(a, b);
+    blocked_.push_back(0);
+    corner_of_.push_back(-1);
+    ++split_edges_;
+  }
+
+  std::vector<int> shortest(int e) {
+    const int ca = d_.E(e, 0), cb = d_.E(e, 1);
+    const int a = corner_vertex_[ca], b = corner_vertex_[cb];
+    const std::vector<int> from = sector(e, ca), to = sector(e, cb);
+    std::unordered_set<int> targets;
+    for (int t : to)
+      if (!blocked_[t]) targets.insert(t);
+    std::vector<int> best;
+    double best_len = std::numeric_limits<double>::infinity();
+    if (std::find(from.begin(), from.end(), b) != from.end() && std::find(to.begin(), to.end(), a) != to.end() &&
+        !path_edges_.count(ukey(a, b))) {
+      best = {a, b};
+      best_len = (m_.V[a] - m_.V[b]).norm();
+    }
+    std::unordered_map<int, double> dist;
+    std::unordered_map<int, int> prev;
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (int s : from)
+      if (!blocked_[s]) {
+        const double l = (m_.V[a] - m_.V[s]).norm();
+        if (!dist.count(s) || l < dist[s]) dist[s] = l, prev[s] = a, queue.push({l, s});
+      }
+    while (!queue.empty()) {
+      const auto [dv, v] = queue.top();
+      queue.pop();
+      if (dv > dist[v] || dv >= best_len) continue;
+      if (targets.count(v)) {
+        const double total = dv + (m_.V[v] - m_.V[b]).norm();
+        if (total < best_len) {
+          best_len = total;
+          best = {b};
+          for (int x = v; x != a; x = prev[x]) best.push_back(x);
+          best.push_back(a);
+          std::reverse(best.begin(), best.end());
+        }
+      }
+      for (int w : m_.ring(v)) {
+        if (blocked_[w]) continue;
+        const double l = dv + (m_.V[v] - m_.V[w]).norm();
+        auto it = dist.find(w);
+        if (it == dist.end() || l < it->second) {
+          dist[w] = l;
+          prev[w] = v;
+          queue.push({l, w});
+        }
+      }
+    }
+    return best;
+  }
+
+  void trace(int e) {
+    const int a = corner_vertex_[d_.E(e, 0)], b = corner_vertex_[d_.E(e, 1)];
+    std::vector<int> path = shortest(e);
+    for (int attempt = 0; path.empty() && attempt < 3; ++attempt) {
+      make_room(a);
+      make_room(b);
+      path = shortest(e);
+    }
+    if (path.empty())
+      throw MeshingError("surface layout: no path for polycube edge " + std::to_string(e) + " between corners " +
+                         std::to_string(d_.E(e, 0)) + " and " + std::to_string(d_.E(e, 1)) +
+                         " respects the paths already traced");
+    paths_[e] = path;
+    for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_.insert(ukey(path[i], path[i + 1]));
+    for (int v : path) blocked_[v] = 1;
+    for (int v : path) make_room(v);
+  }
+
+  // Patches: triangles connected across non-path edges. Each must be a disk whose boundary runs
+  // through its facet's corners in the facet's order.
+  Eigen::VectorXi verify() const {
+    const int nf = static_cast<int>(m_.F.size());
+    Eigen::VectorXi patch = Eigen::VectorXi::Constant(nf, -1);
+    std::vector<int> component(nf, -1);
+    int count = 0;
+    for (int s = 0; s < nf; ++s) {
+      if (component[s] >= 0) continue;
+      std::vector<int> stack = {s};
+      component[s] = count;
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
+          if (path_edges_.count(ukey(u, v))) continue;
+          const int g = m_.face_of(v, u);
+          if (g >= 0 && component[g] < 0) component[g] = count, stack.push_back(g);
+        }
+      }
+      ++count;
+    }
+    if (count != d_.Q.rows())
+      throw MeshingError("surface layout: the paths cut the surface into " + std::to_string(count) +
+                         " patches, the polycube has " + std::to_string(d_.Q.rows()) + " facets");
+    // Facets by their cyclic corner sequence, started at the smallest corner.
+    auto canonical = [](std::vector<int> s) {
+      std::rotate(s.begin(), std::min_element(s.begin(), s.end()), s.end());
+      return s;
+    };
+    std::map<std::vector<int>, int> facet_of;
+    for (Eigen::Index f = 0; f < d_.Q.rows(); ++f)
+      facet_of[canonical({d_.Q(f, 0), d_.Q(f, 1), d_.Q(f, 2), d_.Q(f, 3)})] = static_cast<int>(f);
+    std::vector<std::unordered_map<int, int>> next(count);  // boundary: vertex -> next vertex
+    std::vector<long long> faces(count, 0);
+    std::vector<std::set<int>> verts(count);
+    std::vector<std::set<uint64_t>> edges(count);
+    for (int f = 0; f < nf; ++f) {
+      const int c = component[f];
+      ++faces[c];
+      for (int k = 0; k < 3; ++k) {
+        const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
+        verts[c].insert(u);
+        edges[c].insert(ukey(u, v));
+        if (path_edges_.count(ukey(u, v))) {
+          if (next[c].count(u)) throw MeshingError("surface layout: a patch boundary touches itself");
+          next[c][u] = v;
+        }
+      }
+    }
+    std::vector<char> used(d_.Q.rows(), 0);
+    std::vector<int> comp_facet(count, -1);
+    for (int c = 0; c < count; ++c) {
+      if (static_cast<long long>(verts[c].size()) - static_cast<long long>(edges[c].size()) + faces[c] != 1)
+        throw MeshingError("surface layout: patch " + std::to_string(c) + " is not a disk");
+      std::vector<int> corners;
+      if (next[c].empty()) throw MeshingError("surface layout: patch " + std::to_string(c) + " has no boundary");
+      const int start = next[c].begin()->first;
+      int cur = start;
+      size_t steps = 0;
+      do {
+        if (corner_of_[cur] >= 0) corners.push_back(corner_of_[cur]);
+        auto it = next[c].find(cur);
+        if (it == next[c].end()) throw MeshingError("surface layout: a patch boundary is not closed");
+        cur = it->second;
+        ++steps;
+      } while (cur != start && steps <= next[c].size());
+      if (cur != start || steps != next[c].size())
+        throw MeshingError("surface layout: the boundary of patch " + std::to_string(c) + " is not one loop");
+      auto it = facet_of.find(canonical(corners));
+      if (it == facet_of.end() || used[it->second])
+        throw MeshingError("surface layout: patch " + std::to_string(c) + " does not match a polycube facet");
+      used[it->second] = 1;
+      comp_facet[c] = it->second;
+    }
+    for (int f = 0; f < nf; ++f) patch[f] = comp_facet[component[f]];
+    return patch;
+  }
+
+  EditableMesh m_;
+  const PolycubeDomain& d_;
+  std::vector<int> corner_vertex_, corner_of_;
+  std::vector<char> blocked_;
+  std::vector<std::vector<int>> rotation_;
+  std::vector<std::vector<int>> paths_;
+  std::unordered_set<uint64_t> path_edges_;
+  int split_edges_ = 0, split_faces_ = 0;
+};
+
+}  // namespace
+
+SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain) {
+  return Tracer(surface, domain).run();
+}
+
+}  // namespace polyhex

@@ -1,0 +1,94 @@
+#include "surface/polycube_map.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "core/axis.h"
+#include "core/error.h"
+#include "examples/example_solids.h"
+#include "io/surface_io.h"
+#include "io/surface_validation.h"
+#include "support/test_support.h"
+
+namespace polyhex {
+namespace {
+
+// Invariants of a polycube map: every image on its facet's rectangle, no flipped triangle, the
+// image area of each facet equal to the facet's area, input vertices unmoved.
+void expect_valid_map(const std::string& name, const TriMesh& input, const PolycubeMap& m) {
+  SCOPED_TRACE(name);
+  const auto& d = m.seed.domain;
+  EXPECT_EQ(m.flipped, 0);
+  EXPECT_EQ(m.surface.V.topRows(input.V.rows()), input.V);
+  const double diag = bounding_box_diagonal(m.domain_V);
+  std::vector<double> image_area(d.Q.rows(), 0.0);
+  for (Eigen::Index t = 0; t < m.surface.F.rows(); ++t) {
+    const int q = m.layout.face_patch[t];
+    const Eigen::Vector3d a = m.U.row(m.surface.F(t, 0)), b = m.U.row(m.surface.F(t, 1)), c = m.U.row(m.surface.F(t, 2));
+    image_area[q] += 0.5 * (b - a).cross(c - a).dot(label_normal(d.axis[q]));
+    const Eigen::RowVector3d lo = m.domain_V(d.Q.row(q), Eigen::all).colwise().minCoeff();
+    const Eigen::RowVector3d hi = m.domain_V(d.Q.row(q), Eigen::all).colwise().maxCoeff();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::RowVector3d u = m.U.row(m.surface.F(t, k));
+      ASSERT_TRUE(((u.array() >= lo.array() - 1e-9 * diag) && (u.array() <= hi.array() + 1e-9 * diag)).all())
+          << "image of vertex " << m.surface.F(t, k) << " off facet " << q;
+    }
+  }
+  for (Eigen::Index q = 0; q < d.Q.rows(); ++q) {
+    const double area = (m.domain_V.row(d.Q(q, 1)) - m.domain_V.row(d.Q(q, 0))).norm() *
+                        (m.domain_V.row(d.Q(q, 3)) - m.domain_V.row(d.Q(q, 0))).norm();
+    EXPECT_NEAR(image_area[q], area, 1e-9 * area) << "facet " << q;
+  }
+  EXPECT_GE(m.distortion.angle, 1.0);
+  EXPECT_GE(m.distortion.area, 1.0);
+  std::cout << name << ": " << d.V.rows() << " corners, " << d.Q.rows() << " facets, angle " << m.distortion.angle
+            << ", area " << m.distortion.area << ", " << m.seconds_domain + m.seconds_layout + m.seconds_map << " s\n";
+}
+
+TEST(PolycubeMap, BoxMapsOntoItselfWithDistortionOne) {
+  // A finely triangulated box: its own polycube; the map is the identity up to scale.
+  TriMesh box = make_example("sphere", {24});
+  SurfaceReport r;
+  const TriMesh cube = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 1));
+  (void)r;
+  (void)box;
+  const PolycubeMap m = polycube_map(cube, 0, {8});
+  expect_valid_map("box", cube, m);
+  EXPECT_EQ(m.seed.domain.V.rows(), 8);
+  EXPECT_NEAR(m.distortion.angle, 1.0, 1e-9);
+  EXPECT_NEAR(m.distortion.area, 1.0, 1e-9);
+}
+
+TEST(PolycubeMap, SphereMapsOntoACube) {
+  const TriMesh s = test::sphere_surface(4);
+  const PolycubeMap m = polycube_map(s, 0, {8});
+  EXPECT_EQ(m.seed.domain.V.rows(), 8);
+  expect_valid_map("sphere", s, m);
+}
+
+TEST(PolycubeMap, Examples) {
+  for (const auto& [name, budget] : {std::pair{"lblock", 20}, std::pair{"torus", 60}}) {
+    const TriMesh s = make_example(name, {48});
+    const int genus = std::string(name) == "torus" ? 1 : 0;
+    const PolycubeMap m = polycube_map(s, genus, {budget});
+    expect_valid_map(name, s, m);
+  }
+}
+
+TEST(PolycubeMap, RealGenusZeroMeshes) {
+  POLYHEX_REQUIRE_SHARED();
+  for (const char* name : {"spot.obj", "bunny.obj", "fandisk.obj"})
+    for (int budget : {8, 20, 60}) {
+      const TriMesh s = read_surface(test::shared_mesh(name));
+      try {
+        const PolycubeMap m = polycube_map(s, 0, {budget});
+        expect_valid_map(std::string(name) + " at " + std::to_string(budget), s, m);
+      } catch (const MeshingError& e) {
+        ADD_FAILURE() << name << " at " << budget << ": " << e.what();
+      }
+    }
+}
+
+}  // namespace
+}  // namespace polyhex
