@@ -3,7 +3,9 @@ add_executable(polyhex
   cmd_check.cpp
   cmd_quality.cpp
   cmd_convert.cpp
-  cmd_example.cpp)
+  cmd_example.cpp
+  cmd_polycube.cpp
+  report.cpp)
 target_link_libraries(polyhex PRIVATE polyhex::hexmesh polyhex::examples CLI11::CLI11 nlohmann_json::nlohmann_json)
 polyhex_warnings(polyhex)
 install(TARGETS polyhex RUNTIME DESTINATION bin)

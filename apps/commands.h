@@ -20,5 +20,6 @@ Command add_check(CLI::App& app, const GlobalOptions& g);
 Command add_quality(CLI::App& app, const GlobalOptions& g);
 Command add_convert(CLI::App& app, const GlobalOptions& g);
 Command add_example(CLI::App& app, const GlobalOptions& g);
+Command add_polycube(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace polyhex::app

@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.fallthrough();
 
   const app::Command commands[] = {app::add_check(app, global), app::add_quality(app, global),
-                                   app::add_convert(app, global), app::add_example(app, global)};
+                                   app::add_convert(app, global), app::add_example(app, global),
+                                   app::add_polycube(app, global)};
 
   try {
     app.parse(argc, argv);

@@ -144,3 +144,46 @@ TEST(Cli, QualityAndConvert) {
 
 }  // namespace
 }  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+TEST(CliPolycube, WritesTheContractFilesForASphere) {
+  const std::string dir = test::scratch_dir();
+  write_surface(dir + "/sphere.off", test::sphere_surface(4));
+  auto r = run_polyhex("--quiet polycube " + dir + "/sphere.off -o " + dir + "/out --corners 8");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"domain.vtp", "surface_map.vtp", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  const auto j = nlohmann::json::parse(test::read_file(dir + "/out/report.json"));
+  EXPECT_EQ(j["polycube"]["corners"], 8);
+  EXPECT_EQ(j["polycube"]["facets"], 6);
+  EXPECT_EQ(j["polycube"]["genus"], 0);
+  EXPECT_EQ(j["input"]["genus"], 0);
+  EXPECT_EQ(j["surface_map"]["flipped_triangles"], 0);
+  EXPECT_EQ(j["surface_map"]["final"], j["surface_map"]["initial"]);
+  EXPECT_GE(j["surface_map"]["initial"]["angle_distortion"].get<double>(), 1.0);
+  // The independent check reads the files with VTK, if Debian's python3-vtk9 is there.
+  const std::string check = test::shared_dir() + "/checks/mapcheck.py";
+  if (fs::exists(check) && std::system("/usr/bin/python3 -c 'import vtk' 2>/dev/null") == 0) {
+    const std::string out = dir + "/mapcheck.json";
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + check + " " + dir + "/out --budget 8 > " + out).c_str()), 0);
+    const auto m = nlohmann::json::parse(test::read_file(out));
+    EXPECT_TRUE(m["valid"].get<bool>()) << m.dump();
+    EXPECT_NEAR(m["angle_distortion"].get<double>(), j["surface_map"]["final"]["angle_distortion"].get<double>(), 1e-6);
+  }
+}
+
+TEST(CliPolycube, BudgetTooSmallForTheGenusExits3WithTheSmallestThatWorks) {
+  const std::string dir = test::scratch_dir();
+  write_surface(dir + "/torus.obj", test::torus_surface(48, 24));
+  const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/out --corners 20");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--corners"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out")) << "nothing is written when meshing fails";
+  const auto bad = run_polyhex("--quiet polycube " + dir + "/missing.obj -o " + dir + "/out2");
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace polyhex

@@ -1,0 +1,34 @@
+#pragma once
+// Shared pieces of the pipeline commands: reading and validating the input surface, the report's
+// common fields, and writing JSON atomically.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/mesh.h"
+#include "core/progress.h"
+#include "io/surface_validation.h"
+
+namespace polyhex::app {
+
+struct ValidatedInput {
+  TriMesh surface;  ///< outward
+  SurfaceReport report;
+};
+
+/// Reads and validates SURFACE for a pipeline command: one closed, manifold component.
+/// @throws InvalidInput naming the file and the first problem
+ValidatedInput read_validated(const std::string& path, Progress& progress);
+
+/// Peak resident memory of this process, in MB.
+double peak_rss_mb();
+
+/// Writes `j` (indented) to `path` atomically.
+void write_json(const std::string& path, const nlohmann::json& j);
+
+/// Fails early, before any work, when `dir` could not be created: its parent is missing or `dir` is a file.
+/// @throws IoError
+void check_output_directory(const std::string& dir);
+/// Creates `dir` if it does not exist (its parent must). @throws IoError
+void ensure_directory(const std::string& dir);
+
+}  // namespace polyhex::app
