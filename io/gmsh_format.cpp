@@ -13,54 +13,6 @@ using namespace io_detail;
 
 namespace {
 
-/// Whitespace-separated tokens over lines (Gmsh reads with fscanf, so line breaks are not significant
-/// inside a section); whole lines for section markers.
-class Tokens {
- public:
-  Tokens(std::string_view text, const std::string& path) : scanner_(text, path) {}
-  bool next(std::string_view& token) {
-    while (i_ >= tokens_.size()) {
-      std::string_view line;
-      if (!scanner_.next(line)) return false;
-      tokens_ = split_tokens(line);
-      i_ = 0;
-    }
-    token = tokens_[i_++];
-    return true;
-  }
-  std::string_view expect(const std::string& what) {
-    std::string_view token;
-    if (!next(token)) scanner_.fail("unexpected end of file, expected " + what);
-    return token;
-  }
-  int64_t integer(const std::string& what) { return parse_integer(expect(what), scanner_, what.c_str()); }
-  double number(const std::string& what) { return parse_double(expect(what), scanner_, what.c_str()); }
-  /// The next token must be `marker` (e.g. "$EndNodes").
-  void expect_marker(const char* marker) {
-    const std::string_view token = expect(marker);
-    if (token != marker) fail(std::string("expected ") + marker + ", got '" + std::string(token.substr(0, 40)) + "'");
-  }
-  /// Skips whole lines up to and including the one that is `marker`.
-  void skip_section(const std::string& marker, const std::string& section) {
-    tokens_.clear();
-    i_ = 0;
-    std::string_view line;
-    while (scanner_.next(line)) {
-      const auto t = split_tokens(line);
-      if (t.size() == 1 && t[0] == marker) return;
-    }
-    fail("unexpected end of file in section " + section + ", expected " + marker);
-  }
-  const LineScanner& where() const { return scanner_; }
-  size_t line() const { return scanner_.line_number(); }
-  [[noreturn]] void fail(const std::string& message) const { scanner_.fail(message); }
-
- private:
-  LineScanner scanner_;
-  std::vector<std::string_view> tokens_;
-  size_t i_ = 0;
-};
-
 /// Nodes per element for the types we read or skip; 0 for types we refuse.
 int element_nodes(int64_t type) {
   switch (type) {
@@ -96,7 +48,7 @@ std::string element_name(int64_t type) {
 /// Node tag -> index: dense when tags are compact, hashed otherwise.
 class TagMap {
  public:
-  void build(const std::vector<int64_t>& tags, const Tokens& in) {
+  void build(const std::vector<int64_t>& tags, const TokenScanner& in) {
     const int64_t max_tag = tags.empty() ? 0 : *std::max_element(tags.begin(), tags.end());
     dense_ = max_tag <= 4 * static_cast<int64_t>(tags.size()) + 1024;
     if (dense_) index_.assign(static_cast<size_t>(max_tag) + 1, -1);
@@ -125,7 +77,7 @@ class TagMap {
 VolumeMesh read_gmsh(const std::string& path) {
   const std::string bytes = read_file_bytes(path);
   const size_t size = bytes.size();
-  Tokens in(bytes, path);
+  TokenScanner in(bytes, path);
   std::string_view token;
   if (!in.next(token) || token != "$MeshFormat") in.fail("not a Gmsh .msh file: expected $MeshFormat");
   const std::string_view version_token = in.expect("the format version");
@@ -230,7 +182,7 @@ VolumeMesh read_gmsh(const std::string& path) {
       have_elements = true;
     } else if (token.size() > 1 && token[0] == '$') {
       const std::string name(token.substr(1));
-      in.skip_section("$End" + name, std::string(token.substr(0, 40)));
+      in.skip_lines_until("$End" + name, std::string(token.substr(0, 40)));
     } else {
       in.fail("expected a $Section, got '" + std::string(token.substr(0, 40)) + "'");
     }

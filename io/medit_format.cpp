@@ -14,46 +14,6 @@ using namespace io_detail;
 
 namespace {
 
-/// Whitespace-separated tokens over lines, with '#' comments; tokens may spread over lines freely.
-class Tokens {
- public:
-  Tokens(std::string_view text, const std::string& path) : scanner_(text, path) {}
-  bool next(std::string_view& token) {
-    while (i_ >= tokens_.size()) {
-      std::string_view line;
-      if (!scanner_.next_content(line, '#')) return false;
-      tokens_ = split_tokens(line);
-      i_ = 0;
-    }
-    token = tokens_[i_++];
-    return true;
-  }
-  std::string_view expect(const std::string& what) {
-    std::string_view token;
-    if (!next(token)) scanner_.fail("unexpected end of file, expected " + what);
-    return token;
-  }
-  int64_t integer(const std::string& what) { return parse_integer(expect(what), scanner_, what.c_str()); }
-  double coordinate(int64_t vertex) {
-    return parse_coordinate(expect("a coordinate of vertex " + std::to_string(vertex)), scanner_, vertex);
-  }
-  const LineScanner& where() const { return scanner_; }
-  [[noreturn]] void fail(const std::string& message) const { scanner_.fail(message); }
-
- private:
-  LineScanner scanner_;
-  std::vector<std::string_view> tokens_;
-  size_t i_ = 0;
-};
-
-bool iequals(std::string_view a, const char* b) {
-  const size_t n = std::strlen(b);
-  if (a.size() != n) return false;
-  for (size_t i = 0; i < n; ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
-  return true;
-}
-
 /// Sections we skip, with the number of tokens per entry (dimension 3).
 struct SkippedSection {
   const char* keyword;
@@ -76,7 +36,7 @@ const Field* find_field(const std::vector<Field>& fields, const char* name, Eige
 
 VolumeMesh read_medit(const std::string& path) {
   const std::string bytes = read_file_bytes(path);
-  Tokens in(bytes, path);
+  TokenScanner in(bytes, path, '#');
   std::string_view token;
   if (!in.next(token) || !iequals(token, "MeshVersionFormatted"))
     in.fail("not a MEDIT .mesh file: expected 'MeshVersionFormatted'");

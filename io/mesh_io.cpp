@@ -58,6 +58,9 @@ void check_cells(const Cells& cells, const char* kind, int64_t vertices, const s
     }
 }
 
+
+}  // namespace
+
 void check_fields(const std::vector<Field>& fields, Eigen::Index rows, const char* kind, const std::string& path) {
   for (const Field& f : fields) {
     if (f.values.rows() != rows)
@@ -69,8 +72,6 @@ void check_fields(const std::vector<Field>& fields, Eigen::Index rows, const cha
       throw InvalidInput(io_detail::located(path, 0, std::string(kind) + " field '" + f.name + "' has no component"));
   }
 }
-
-}  // namespace
 
 void check_volume_mesh(const VolumeMesh& mesh, const std::string& path) {
   const Eigen::Index n = mesh.V.rows();

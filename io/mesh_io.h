@@ -52,6 +52,10 @@ void write_abaqus(const std::string& path, const VolumeMesh& mesh);
 void write_vtp(const std::string& path, const Eigen::MatrixX3d& V, const Eigen::MatrixXi& polygons,
                const std::vector<Field>& point_data = {}, const std::vector<Field>& cell_data = {});
 
+/// Checks that every field has `rows` rows and at least one column; `kind` is "point" or "cell".
+/// @throws InvalidInput naming `path` and the field.
+void check_fields(const std::vector<Field>& fields, Eigen::Index rows, const char* kind, const std::string& path);
+
 /// Checks that every index is in range and every coordinate finite.
 /// @throws InvalidInput naming `path` and the first offending element.
 void check_volume_mesh(const VolumeMesh& mesh, const std::string& path);

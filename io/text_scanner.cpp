@@ -60,6 +60,57 @@ bool LineScanner::next_content(std::string_view& line, char comment) {
 
 void LineScanner::fail(const std::string& message) const { throw InvalidInput(located(path_, line_, message)); }
 
+TokenScanner::TokenScanner(std::string_view text, const std::string& path, char comment)
+    : scanner_(text, path), comment_(comment) {}
+
+bool TokenScanner::next(std::string_view& token) {
+  while (i_ >= tokens_.size()) {
+    std::string_view line;
+    if (!(comment_ ? scanner_.next_content(line, comment_) : scanner_.next(line))) return false;
+    tokens_ = split_tokens(line);
+    i_ = 0;
+  }
+  token = tokens_[i_++];
+  return true;
+}
+
+std::string_view TokenScanner::expect(const std::string& what) {
+  std::string_view token;
+  if (!next(token)) scanner_.fail("unexpected end of file, expected " + what);
+  return token;
+}
+
+int64_t TokenScanner::integer(const std::string& what) { return parse_integer(expect(what), scanner_, what.c_str()); }
+
+double TokenScanner::number(const std::string& what) { return parse_double(expect(what), scanner_, what.c_str()); }
+
+double TokenScanner::coordinate(int64_t vertex) {
+  return parse_coordinate(expect("a coordinate of vertex " + std::to_string(vertex)), scanner_, vertex);
+}
+
+void TokenScanner::expect_marker(const char* marker) {
+  const std::string_view token = expect(marker);
+  if (token != marker) fail(std::string("expected ") + marker + ", got '" + std::string(token.substr(0, 40)) + "'");
+}
+
+void TokenScanner::skip_lines_until(const std::string& marker, const std::string& section) {
+  tokens_.clear();
+  i_ = 0;
+  std::string_view line;
+  while (scanner_.next(line)) {
+    const auto t = split_tokens(line);
+    if (t.size() == 1 && t[0] == marker) return;
+  }
+  fail("unexpected end of file in section " + section + ", expected " + marker);
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
+}
+
 std::vector<std::string_view> split_tokens(std::string_view line) {
   std::vector<std::string_view> out;
   size_t i = 0;

@@ -36,6 +36,37 @@ class LineScanner {
   size_t pos_ = 0, line_ = 0;
 };
 
+/// Whitespace-separated tokens over lines, for formats where line breaks do not matter (MEDIT,
+/// Gmsh); with a comment character, text from it to the end of its line is ignored.
+class TokenScanner {
+ public:
+  TokenScanner(std::string_view text, const std::string& path, char comment = '\0');
+  /// The next token; false at the end of the text.
+  bool next(std::string_view& token);
+  /// The next token, or InvalidInput naming `what` was expected.
+  std::string_view expect(const std::string& what);
+  int64_t integer(const std::string& what);
+  double number(const std::string& what);
+  /// A finite coordinate of `vertex`.
+  double coordinate(int64_t vertex);
+  /// The next token must be `marker` (e.g. "$EndNodes").
+  void expect_marker(const char* marker);
+  /// Skips whole lines up to and including the one that is only `marker`.
+  void skip_lines_until(const std::string& marker, const std::string& section);
+  const LineScanner& where() const { return scanner_; }
+  size_t line() const { return scanner_.line_number(); }
+  [[noreturn]] void fail(const std::string& message) const { scanner_.fail(message); }
+
+ private:
+  LineScanner scanner_;
+  char comment_;
+  std::vector<std::string_view> tokens_;
+  size_t i_ = 0;
+};
+
+/// ASCII case-insensitive equality (format keywords).
+bool iequals(std::string_view a, std::string_view b);
+
 /// Whitespace-separated tokens of a line.
 std::vector<std::string_view> split_tokens(std::string_view line);
 

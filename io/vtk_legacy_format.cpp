@@ -18,14 +18,6 @@ namespace {
 
 constexpr int kVtkTetra = 10, kVtkHexahedron = 12;
 
-bool iequals(std::string_view a, const char* b) {
-  const size_t n = std::strlen(b);
-  if (a.size() != n) return false;
-  for (size_t i = 0; i < n; ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
-  return true;
-}
-
 std::string shown(std::string_view token) {
   std::string s(1, '\'');
   s.append(token.substr(0, 40));

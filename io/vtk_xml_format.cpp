@@ -21,6 +21,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <charconv>
+#include <new>
 #include <cmath>
 #include <limits>
 
@@ -106,10 +107,18 @@ bool integral(int vtk_type) {
   }
 }
 
+/// At most 40 characters of `s`, control characters replaced, for messages.
+std::string printable(std::string_view s) {
+  std::string out(s.substr(0, 40));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < ' ') c = '?';
+  return out;
+}
+
 /// Before VTK allocates anything: every NumberOfPoints / NumberOfCells attribute of the XML header
 /// must be a count that the file (even zlib-compressed 1000 to 1) can hold.
 void check_xml_counts(const std::string& bytes, const std::string& path) {
-  const size_t end = std::min(bytes.find("<AppendedData"), bytes.size());
+  const size_t end = std::min(bytes.find("<AppendedData"), bytes.size());  // raw binary after it
   const std::string_view head(bytes.data(), end);
   if (head.find("<VTKFile") == std::string_view::npos)
     throw InvalidInput(located(path, 0, "not a VTK XML file (no <VTKFile> element)"));
@@ -120,8 +129,11 @@ void check_xml_counts(const std::string& bytes, const std::string& path) {
       std::string_view(bytes).substr(last + 1 - closing.size(), closing.size()) != closing)
     throw InvalidInput(located(path, 0, "the file is truncated: it does not end with </VTKFile>"));
   const double budget = 1000.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0;
-  for (const auto& [attribute, min_bytes] : {std::pair<std::string_view, double>{"NumberOfPoints", 12.0},
-                                             std::pair<std::string_view, double>{"NumberOfCells", 1.0}}) {
+  // Points and cells first: the components and tuples of arrays are bounded by them.
+  double largest = 1;
+  const std::pair<std::string_view, double> limits[] = {
+      {"NumberOfPoints", 12.0}, {"NumberOfCells", 1.0}, {"NumberOfTuples", 1.0}, {"NumberOfComponents", 0.0}};
+  for (const auto& [attribute, min_bytes] : limits) {
     for (size_t at = head.find(attribute); at != std::string_view::npos; at = head.find(attribute, at + 1)) {
       size_t p = at + attribute.size();
       while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
@@ -136,14 +148,130 @@ void check_xml_counts(const std::string& bytes, const std::string& path) {
       int64_t n = 0;
       const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
       if (ec != std::errc() || ptr != value.data() + value.size() || n < 0)
-        throw InvalidInput(located(path, 0, std::string(attribute) + "=\"" + std::string(value.substr(0, 40)) +
+        throw InvalidInput(located(path, 0, std::string(attribute) + "=\"" + printable(value) +
                                                 "\" is not a count"));
-      if (static_cast<double>(n) * min_bytes > budget || n > std::numeric_limits<int>::max())
+      // Each component of each point or cell takes at least a byte (compressed).
+      const double bytes_needed = min_bytes > 0 ? static_cast<double>(n) * min_bytes : static_cast<double>(n) * largest;
+      if (bytes_needed > budget || n > std::numeric_limits<int>::max())
         throw InvalidInput(located(path, 0,
-                                   "the header claims " + std::to_string(n) + " " +
-                                       (attribute == "NumberOfPoints" ? "points" : "cells") + ", more than the " +
+                                   std::string(attribute) + "=\"" + std::to_string(n) + "\": more than the " +
                                        std::to_string(bytes.size()) + "-byte file can hold"));
+      if (min_bytes > 0) largest = std::max(largest, static_cast<double>(n));
     }
+  }
+}
+
+/// The value of attribute `name` in the tag text `tag` ("" when absent).
+std::string attribute_of(std::string_view tag, std::string_view name) {
+  for (size_t at = tag.find(name); at != std::string_view::npos; at = tag.find(name, at + 1)) {
+    if (at > 0 && !std::isspace(static_cast<unsigned char>(tag[at - 1]))) continue;
+    size_t p = at + name.size();
+    while (p < tag.size() && std::isspace(static_cast<unsigned char>(tag[p]))) ++p;
+    if (p >= tag.size() || tag[p] != '=') continue;
+    ++p;
+    while (p < tag.size() && std::isspace(static_cast<unsigned char>(tag[p]))) ++p;
+    if (p >= tag.size() || (tag[p] != '"' && tag[p] != '\'')) continue;
+    const size_t close = tag.find(tag[p], p + 1);
+    if (close == std::string_view::npos) return "";
+    return std::string(tag.substr(p + 1, close - p - 1));
+  }
+  return "";
+}
+
+/// Decodes base64 from `text` until `n` bytes are out or the text stops being base64.
+std::string base64_prefix(std::string_view text, size_t n) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+') return 62;
+    if (c == '/') return 63;
+    return -1;
+  };
+  std::string out;
+  uint32_t bits = 0;
+  int count = 0;
+  for (char c : text) {
+    const int v = value(c);
+    if (v < 0) break;
+    bits = (bits << 6) | static_cast<uint32_t>(v);
+    count += 6;
+    if (count >= 8) {
+      count -= 8;
+      out += static_cast<char>((bits >> count) & 0xff);
+      if (out.size() == n) break;
+    }
+  }
+  return out;
+}
+
+/// VTK allocates what the binary headers of the data arrays claim (the number of compressed blocks,
+/// the block size) before checking them against the file; check them first.
+void check_binary_headers(const std::string& bytes, std::string_view head, const std::string& path) {
+  const size_t root = head.find("<VTKFile");
+  const std::string_view root_tag = head.substr(root, head.find('>', root) - root);
+  const bool compressed = !attribute_of(root_tag, "compressor").empty();
+  const size_t word = attribute_of(root_tag, "header_type") == "UInt64" ? 8 : 4;
+  const bool big_endian = attribute_of(root_tag, "byte_order") == "BigEndian";
+  const double budget = 1000.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0;
+
+  // Appended data starts after the '_' that follows <AppendedData ...>.
+  size_t appended = std::string::npos;
+  bool appended_raw = true;
+  if (const size_t a = bytes.find("<AppendedData", head.size()); a != std::string::npos) {
+    const size_t close = bytes.find('>', a);
+    if (close == std::string::npos) throw InvalidInput(located(path, 0, "the file is truncated in <AppendedData>"));
+    appended_raw = attribute_of(std::string_view(bytes).substr(a, close - a), "encoding") != "base64";
+    appended = bytes.find('_', close);
+    if (appended != std::string::npos) ++appended;
+  }
+  auto words = [&](std::string_view raw, size_t n) {
+    std::vector<uint64_t> out;
+    for (size_t i = 0; i + word <= raw.size() && out.size() < n; i += word) {
+      uint64_t v = 0;
+      for (size_t b = 0; b < word; ++b) {
+        const auto byte = static_cast<unsigned char>(raw[i + (big_endian ? b : word - 1 - b)]);
+        v = (v << 8) | byte;
+      }
+      out.push_back(v);
+    }
+    return out;
+  };
+  for (size_t at = head.find("<DataArray"); at != std::string_view::npos; at = head.find("<DataArray", at + 1)) {
+    const size_t close = head.find('>', at);
+    if (close == std::string_view::npos) break;
+    const std::string_view tag = head.substr(at, close - at);
+    const std::string format = attribute_of(tag, "format");
+    std::string header;
+    const size_t need = (compressed ? 3 : 1) * word;
+    if (format == "binary") {
+      size_t p = close + 1;
+      while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
+      header = base64_prefix(head.substr(std::min(p, head.size())), need);
+    } else if (format == "appended") {
+      const std::string offset_text = attribute_of(tag, "offset");
+      uint64_t offset = 0;
+      const auto [ptr, ec] = std::from_chars(offset_text.data(), offset_text.data() + offset_text.size(), offset);
+      if (ec != std::errc() || ptr != offset_text.data() + offset_text.size() || appended == std::string::npos ||
+          offset >= bytes.size() - appended)
+        throw InvalidInput(located(path, 0, "a DataArray has an invalid appended-data offset \"" +
+                                                printable(offset_text) + "\""));
+      const std::string_view data = std::string_view(bytes).substr(appended + offset);
+      header = appended_raw ? std::string(data.substr(0, need)) : base64_prefix(data, need);
+    } else {
+      continue;
+    }
+    const std::vector<uint64_t> w = words(header, need / word);
+    const std::string name = attribute_of(tag, "Name");
+    if (w.size() * word < need)
+      throw InvalidInput(located(path, 0, "the file is truncated in the data of array '" + printable(name) + "'"));
+    const double file = static_cast<double>(bytes.size());
+    if (compressed ? (static_cast<double>(w[0]) * static_cast<double>(word) > file ||
+                      static_cast<double>(w[1]) > budget || w[2] > w[1] ||
+                      static_cast<double>(w[0]) * static_cast<double>(w[1]) > budget)
+                   : static_cast<double>(w[0]) > file)
+      throw InvalidInput(located(path, 0, "the data header of array '" + printable(name) +
+                                              "' claims more data than the file can hold"));
   }
 }
 
@@ -182,14 +310,6 @@ vtkNew<vtkPoints> to_points(const Eigen::MatrixX3d& V) {
   return points;
 }
 
-void check_fields(const std::vector<Field>& fields, Eigen::Index rows, const char* kind, const std::string& path) {
-  for (const Field& f : fields)
-    if (f.values.rows() != rows || f.values.cols() < 1)
-      throw InvalidInput(located(path, 0,
-                                 std::string(kind) + " field '" + f.name + "' is " + std::to_string(f.values.rows()) +
-                                     " x " + std::to_string(f.values.cols()) + ", expected " + std::to_string(rows) +
-                                     " rows"));
-}
 
 /// Writes `data` with `writer` into an AtomicFile at `path`.
 template <typename Writer>
@@ -214,6 +334,8 @@ void write_atomically(const std::string& path, vtkDataObject* data) {
 VolumeMesh read_vtu(const std::string& path) {
   const std::string bytes = read_file_bytes(path);
   check_xml_counts(bytes, path);
+  check_binary_headers(bytes, std::string_view(bytes).substr(0, std::min(bytes.find("<AppendedData"), bytes.size())),
+                       path);
 
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   vtkUnstructuredGrid* grid = nullptr;
@@ -222,7 +344,13 @@ VolumeMesh read_vtu(const std::string& path) {
     // Read from the bytes already loaded, so what was checked is what is parsed.
     reader->ReadFromInputStringOn();
     reader->SetInputString(bytes);
-    reader->Update();
+    try {
+      reader->Update();
+    } catch (const std::bad_alloc&) {  // VTK sizes the connectivity by the last offset it reads
+      throw InvalidInput(located(path, 0, "corrupt data: VTK ran out of memory reading it"));
+    } catch (const std::exception& e) {
+      throw InvalidInput(located(path, 0, std::string("not a readable VTK XML unstructured grid: ") + e.what()));
+    }
     grid = reader->GetOutput();
     if (!errors.error().empty())
       throw InvalidInput(located(path, 0, "not a readable VTK XML unstructured grid: " + errors.error()));

@@ -1,5 +1,10 @@
 add_library(polyhex_volume
-  tetrahedralize.cpp)
+  tetrahedralize.cpp
+  tet_laplacian.cpp
+  harmonic_map.cpp
+  presplit.cpp
+  lbfgs.cpp
+  untangle.cpp)
 add_library(polyhex::volume ALIAS polyhex_volume)
 target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen)
 polyhex_warnings(polyhex_volume)

@@ -12,6 +12,8 @@
 #include <vtkUnstructuredGridReader.h>
 #include <vtkUnstructuredGridWriter.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridWriter.h>
 
 #include <chrono>
 #include <cmath>
@@ -295,12 +297,14 @@ TEST(VolumeIoCrossCheck, MeshioWrittenFilesReadBack) {
       "meshio.write(sys.argv[2] + '/out.vtk', m, binary=True)\n"
       "meshio.write(sys.argv[2] + '/out_ascii.vtk', m, binary=False)\n"
       "meshio.write(sys.argv[2] + '/out.mesh', m)\n"
+      "meshio.write(sys.argv[2] + '/out.vtu', m)\n"
+      "meshio.write(sys.argv[2] + '/out_ascii.vtu', m, binary=False)\n"
       "hexes = meshio.Mesh(m.points, [c for c in m.cells if c.type == 'hexahedron'])\n"
       "meshio.gmsh.write(sys.argv[2] + '/out.msh', hexes, fmt_version='4.1', binary=False)\n";
   write_file(dir + "/convert.py", script);
   const auto [code, out] = shell("/usr/bin/python3 " + dir + "/convert.py " + dir + "/in.vtu " + dir + " 2>&1");
   ASSERT_EQ(code, 0) << out;
-  for (const std::string name : {"out.vtk", "out_ascii.vtk", "out.mesh"}) {
+  for (const std::string name : {"out.vtk", "out_ascii.vtk", "out.mesh", "out.vtu", "out_ascii.vtu"}) {
     SCOPED_TRACE(name);
     const VolumeMesh back = read_volume_mesh(dir + "/" + name);
     expect_same_geometry(m, back, 1e-12);
@@ -668,6 +672,39 @@ TEST(VolumeIoVtkLegacy, RejectsBadContent) {
 
 // ---------------------------------------------------------------------------------------------
 // VTU
+
+TEST(VolumeIoVtu, ReadsEveryEncodingVtkWrites) {
+  const std::string dir = scratch_dir();
+  const VolumeMesh m = tet_mesh_with_fields();
+  write_vtu(dir + "/ours.vtu", m);
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName((dir + "/ours.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  ASSERT_EQ(grid->GetNumberOfCells(), 6);
+  int variant = 0;
+  for (const int mode : {0, 1, 2})  // ascii, inline binary, appended
+    for (const bool compress : {false, true})
+      for (const bool encode : {false, true})
+        for (const int header : {32, 64}) {
+          if (mode != 2 && !encode) continue;
+          const std::string path = dir + "/variant" + std::to_string(variant++) + ".vtu";
+          SCOPED_TRACE(path);
+          vtkNew<vtkXMLUnstructuredGridWriter> writer;
+          writer->SetFileName(path.c_str());
+          writer->SetInputData(grid);
+          writer->SetDataMode(mode);
+          writer->SetEncodeAppendedData(encode);
+          if (compress) writer->SetCompressorTypeToZLib();
+          else writer->SetCompressorTypeToNone();
+          if (header == 64) writer->SetHeaderTypeToUInt64();
+          ASSERT_EQ(writer->Write(), 1);
+          const VolumeMesh back = read_vtu(path);
+          expect_same_geometry(m, back, mode == 0 ? 1e-9 : 0);
+          EXPECT_EQ(back.point_data.size(), 2u);
+          EXPECT_EQ(back.cell_data.size(), 2u);
+        }
+}
 
 TEST(VolumeIoVtu, RejectsBadContent) {
   const std::string dir = scratch_dir();

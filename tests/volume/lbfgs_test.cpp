@@ -1,0 +1,70 @@
+#include "volume/lbfgs.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace polyhex {
+namespace {
+
+double rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+  double f = 0;
+  g.setZero(x.size());
+  for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
+    const double a = x(i + 1) - x(i) * x(i), b = 1 - x(i);
+    f += 100 * a * a + b * b;
+    g(i) += -400 * a * x(i) - 2 * b;
+    g(i + 1) += 200 * a;
+  }
+  return f;
+}
+
+TEST(Lbfgs, MinimizesRosenbrock) {
+  for (int n : {2, 10}) {
+    Eigen::VectorXd x0 = Eigen::VectorXd::Constant(n, -1.2);
+    x0(n - 1) = 1;
+    LbfgsOptions opt;
+    opt.max_iterations = 2000;
+    opt.f_tolerance = 0;
+    opt.g_tolerance = 1e-12;
+    const LbfgsResult r = minimize_lbfgs(rosenbrock, x0, opt);
+    EXPECT_TRUE(r.converged) << n;
+    EXPECT_LE((r.x - Eigen::VectorXd::Ones(n)).cwiseAbs().maxCoeff(), 1e-6) << n;
+    EXPECT_LE(r.f, 1e-12);
+    Eigen::VectorXd g(n);
+    EXPECT_EQ(rosenbrock(r.x, g), r.f) << "reported value is the value at x";
+  }
+}
+
+TEST(Lbfgs, BacktracksOutOfTheDomain) {
+  // f = sum (x_i - 2)^2 - log x_i is +infinity for x_i <= 0; minimum at 1 + sqrt(6)/2.
+  const Objective f = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    if ((x.array() <= 0).any()) return std::numeric_limits<double>::infinity();
+    g = 2 * (x.array() - 2) - x.array().inverse();
+    return ((x.array() - 2).square() - x.array().log()).sum();
+  };
+  Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(5, 0.01, 0.5);
+  LbfgsOptions opt;
+  opt.first_step = 100;  // the first trial lands far outside the domain
+  opt.g_tolerance = 1e-12;
+  opt.f_tolerance = 0;
+  const LbfgsResult r = minimize_lbfgs(f, x0, opt);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE((r.x.array() - (1 + std::sqrt(6.0) / 2)).abs().maxCoeff(), 1e-8);
+}
+
+TEST(Lbfgs, StopsAtTheIterationLimitWithTheBestPoint) {
+  Eigen::VectorXd x0(2);
+  x0 << -1.2, 1;
+  LbfgsOptions opt;
+  opt.max_iterations = 3;
+  const LbfgsResult r = minimize_lbfgs(rosenbrock, x0, opt);
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_FALSE(r.converged);
+  Eigen::VectorXd g(2);
+  EXPECT_LT(r.f, rosenbrock(x0, g));
+}
+
+}  // namespace
+}  // namespace polyhex

@@ -1,0 +1,246 @@
+#include "volume/untangle.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "core/cholesky_solver.h"
+#include "core/error.h"
+#include "support/test_support.h"
+#include "tet_grid.h"
+#include "volume/harmonic_map.h"
+#include "volume/presplit.h"
+#include "volume/tet_laplacian.h"
+#include "volume/tetrahedralize.h"
+
+namespace polyhex {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::vector<char> boundary_flags(const TetMesh& m) {
+  std::vector<char> f(static_cast<size_t>(m.V.rows()), 0);
+  for (int v : boundary_vertices(m)) f[static_cast<size_t>(v)] = 1;
+  return f;
+}
+
+void expect_fixed_rows_identical(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b, const std::vector<char>& fixed) {
+  for (size_t v = 0; v < fixed.size(); ++v)
+    if (fixed[v]) {
+      const Eigen::Index i = static_cast<Eigen::Index>(v);
+      ASSERT_TRUE(a(i, 0) == b(i, 0) && a(i, 1) == b(i, 1) && a(i, 2) == b(i, 2)) << "fixed vertex " << v << " moved";
+    }
+}
+
+// Central differences of E against the analytic gradient, at the rows `vertices` (all when empty).
+void expect_gradient_matches_finite_differences(const TetMesh& m, const Eigen::MatrixX3d& image, double eps,
+                                                const UntangleOptions& opt, std::vector<Eigen::Index> vertices = {}) {
+  const UntangleEnergy e = untangle_energy(m, image, eps, opt);
+  ASSERT_EQ(e.gradient.rows(), m.V.rows());
+  if (vertices.empty())
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v) vertices.push_back(v);
+  Eigen::MatrixX3d fd(static_cast<Eigen::Index>(vertices.size()), 3), analytic(fd.rows(), 3);
+  const double h = 1e-6;
+  for (size_t i = 0; i < vertices.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index v = vertices[i];
+      analytic(static_cast<Eigen::Index>(i), c) = e.gradient(v, c);
+      Eigen::MatrixX3d plus = image, minus = image;
+      plus(v, c) += h;
+      minus(v, c) -= h;
+      fd(static_cast<Eigen::Index>(i), c) = (untangle_energy(m, plus, eps, opt).value - untangle_energy(m, minus, eps, opt).value) / (2 * h);
+    }
+  const double scale = analytic.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 0);
+  EXPECT_LE((fd - analytic).cwiseAbs().maxCoeff(), 1e-5 * scale) << "eps " << eps;
+}
+
+TEST(Untangle, GradientMatchesFiniteDifferences) {
+  // A small random mesh (a jittered 2 x 2 x 2 grid) and a jittered image of it with inverted tets.
+  // Without normalization E is a function of the image alone, so every component can be compared.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1, 1);
+  TetMesh m = test::tet_grid(2);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    for (int c = 0; c < 3; ++c) m.V(v, c) += 0.15 * U(rng);
+  ASSERT_EQ(count_inverted(m, m.V), 0);
+  Eigen::MatrixX3d image = m.V;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    for (int c = 0; c < 3; ++c) image(v, c) = 1.3 * image(v, c) + 0.6 * U(rng);
+  EXPECT_GT(count_inverted(m, image), 0);
+  for (ReferenceShape shape : {ReferenceShape::Input, ReferenceShape::Regular})
+    for (double eps : {1.0, 0.05}) {
+      UntangleOptions opt;
+      opt.reference = shape;
+      opt.normalize_volume = false;
+      expect_gradient_matches_finite_differences(m, image, eps, opt);
+      // Normalized by the image volume, which the interior vertex does not change.
+      opt.normalize_volume = true;
+      expect_gradient_matches_finite_differences(m, image, eps, opt, {test::grid_vertex(2, 1, 1, 1)});
+    }
+}
+
+TEST(Untangle, EnergyOfTheIdentityMap) {
+  // J = I on every tet: E = volume * (3 / chi(1)^(2/3) + lambda * 2 / chi(1)).
+  const TetMesh m = test::tet_grid(2, 0.5);
+  const double eps = 0.1, chi1 = (1 + std::sqrt(1 + eps * eps)) / 2;
+  UntangleOptions opt;
+  opt.reference = ReferenceShape::Input;
+  const UntangleEnergy e = untangle_energy(m, m.V, eps, opt);
+  EXPECT_NEAR(e.value, test::total_volume(m) * (3 / std::pow(chi1, 2.0 / 3.0) + opt.lambda * 2 / chi1), 1e-12);
+  EXPECT_NEAR(e.min_det, 1, 1e-12);
+  // Normalization: the image scaled by 2 has the same energy as the identity.
+  const UntangleEnergy scaled = untangle_energy(m, 2 * m.V, eps, opt);
+  EXPECT_NEAR(scaled.value, 8 * e.value, 1e-10);
+  EXPECT_NEAR(scaled.min_det, 1, 1e-12);
+}
+
+TEST(Untangle, UnfoldsAVertexPushedThroughItsNeighbours) {
+  const int n = 4;
+  const TetMesh m = test::tet_grid(n);
+  const std::vector<char> fixed = boundary_flags(m);
+  Eigen::MatrixX3d image = m.V;
+  image.row(test::grid_vertex(n, 1, 1, 1)) << 3.2, 2.9, 3.1;  // through (2,2,2) and beyond
+  image.row(test::grid_vertex(n, 2, 2, 1)) << 0.6, 0.4, 3.4;
+  const int before = count_inverted(m, image);
+  ASSERT_GT(before, 10);
+  const UntangleResult r = untangle(m, image, fixed);
+  std::cout << "folded grid: " << m.T.rows() << " tets, inverted " << r.inverted_before << " -> " << r.inverted_after
+            << " in " << r.iterations << " outer / " << r.inner_iterations << " L-BFGS iterations, min det J "
+            << r.min_det << "\n";
+  EXPECT_EQ(r.inverted_before, before);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_EQ(count_inverted(m, r.image), 0);
+  EXPECT_GT(r.min_det, 0);
+  expect_fixed_rows_identical(r.image, image, fixed);
+}
+
+TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
+  const int n = 5;
+  const TetMesh m = test::tet_grid(n, 0.2);
+  const std::vector<char> fixed = boundary_flags(m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.05, 0.95);
+  Eigen::MatrixX3d image = m.V;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    if (!fixed[static_cast<size_t>(v)]) image.row(v) << U(rng), U(rng), U(rng);
+  const UntangleResult r = untangle(m, image, fixed);
+  std::cout << "scrambled grid: " << m.T.rows() << " tets, inverted " << r.inverted_before << " -> "
+            << r.inverted_after << " in " << r.iterations << " outer / " << r.inner_iterations << " L-BFGS iterations\n";
+  EXPECT_GT(r.inverted_before, m.T.rows() / 10);
+  EXPECT_EQ(r.inverted_after, 0);
+  expect_fixed_rows_identical(r.image, image, fixed);
+}
+
+// The pipeline of the volume stage on a ball: tetrahedralize, presplit, harmonic map with the
+// boundary projected radially onto [-1,1]^3 (p / max |p_i|), untangle. Returns the result.
+UntangleResult expect_ball_mapped_onto_the_cube(const TetrahedralizeOptions& topt, const char* name) {
+  const auto t0 = Clock::now();
+  const TetMesh tets = tetrahedralize(test::sphere_surface(3), topt);
+  const PresplitResult split = presplit(tets);
+  const TetMesh& m = split.mesh;
+  const double t_mesh = seconds_since(t0);
+  const std::vector<int> b = boundary_vertices(m);
+  EXPECT_EQ(b.size(), 258u);
+  Eigen::VectorXi fixed(static_cast<Eigen::Index>(b.size()));
+  Eigen::MatrixX3d values(fixed.size(), 3);
+  for (size_t i = 0; i < b.size(); ++i) {
+    const Eigen::Index k = static_cast<Eigen::Index>(i);
+    fixed(k) = b[i];
+    const Eigen::RowVector3d p = m.V.row(b[i]);
+    values.row(k) = p / p.cwiseAbs().maxCoeff();
+  }
+  const auto t1 = Clock::now();
+  const long factorizations = CholeskySolver::factorization_count();
+  const Eigen::MatrixX3d harmonic = harmonic_map(m, fixed, values);
+  const double t_harmonic = seconds_since(t1);
+  EXPECT_EQ(CholeskySolver::factorization_count() - factorizations, split.mesh.V.rows() > 258 ? 1 : 0);
+  // Without the presplit, for comparison (all vertices may be fixed then: nothing to solve).
+  const Eigen::MatrixX3d unsplit = harmonic_map(tets, fixed, values);
+
+  std::vector<char> is_fixed(static_cast<size_t>(m.V.rows()), 0);
+  for (int v : b) is_fixed[static_cast<size_t>(v)] = 1;
+  const auto t2 = Clock::now();
+  const UntangleResult r = untangle(m, harmonic, is_fixed);
+  const double t_untangle = seconds_since(t2);
+  std::cout << name << ": " << tets.T.rows() << " tets, " << tets.V.rows() - 258 << " interior vertices ("
+            << count_inverted(tets, unsplit) << " tets flat or inverted by the harmonic map without presplit)\n"
+            << name << ": presplit " << split.split_edges << " edges + " << split.split_tets << " tets -> "
+            << m.T.rows() << " tets, " << m.V.rows() << " vertices\n"
+            << name << ": inverted after harmonic map " << r.inverted_before << ", after untangle "
+            << r.inverted_after << " (" << r.iterations << " outer / " << r.inner_iterations
+            << " L-BFGS iterations, min det J " << r.min_det << ")\n"
+            << name << ": tetrahedralize+presplit " << t_mesh << " s, harmonic map " << t_harmonic
+            << " s, untangle " << t_untangle << " s\n";
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_EQ(count_inverted(m, r.image), 0);
+  expect_fixed_rows_identical(r.image, harmonic, is_fixed);
+  for (Eigen::Index i = 0; i < fixed.size(); ++i) EXPECT_EQ(r.image.row(fixed(i)), values.row(i));
+  // The image fills the polyhedron spanned by the projected boundary: its volume is unchanged.
+  const double volume = image_volumes(m, r.image).sum();
+  EXPECT_NEAR(volume, image_volumes(m, harmonic).sum(), 1e-9);
+  EXPECT_GT(volume, 7.5);
+  return r;
+}
+
+TEST(Untangle, BallOntoTheCube) {
+  const UntangleResult r = expect_ball_mapped_onto_the_cube({}, "ball");
+  RecordProperty("inverted_before", r.inverted_before);
+  RecordProperty("inverted_after", r.inverted_after);
+}
+
+TEST(Untangle, CoarseBallOntoTheCube) {
+  // No quality bound: TetGen adds no interior point, every interior vertex comes from the presplit,
+  // and the harmonic map inverts many tets.
+  TetrahedralizeOptions topt;
+  topt.radius_edge = 0;
+  const UntangleResult r = expect_ball_mapped_onto_the_cube(topt, "coarse ball");
+  RecordProperty("inverted_before", r.inverted_before);
+  RecordProperty("inverted_after", r.inverted_after);
+  EXPECT_GT(r.inverted_before, 0) << "the test should exercise the untangling";
+}
+
+TEST(Untangle, ValidMapStaysValid) {
+  const TetMesh m = test::tet_grid(3);
+  const std::vector<char> fixed = boundary_flags(m);
+  UntangleOptions opt;
+  opt.reference = ReferenceShape::Input;
+  const UntangleResult r = untangle(m, m.V, fixed, opt);
+  EXPECT_EQ(r.inverted_before, 0);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_LE((r.image - m.V).cwiseAbs().maxCoeff(), 1e-6) << "the identity minimizes E for Input references";
+  const UntangleResult regular = untangle(m, m.V, fixed);
+  EXPECT_EQ(regular.inverted_after, 0);
+  expect_fixed_rows_identical(regular.image, m.V, fixed);
+}
+
+TEST(Untangle, ImpossibleMapIsReportedNotThrown) {
+  // One tet, all vertices fixed and flat: nothing can be done, and the result says so.
+  const TetMesh m = test::tet_grid(1);
+  Eigen::MatrixX3d flat = m.V;
+  flat.col(2).setZero();
+  const UntangleResult r = untangle(m, flat, std::vector<char>(8, 1));
+  EXPECT_EQ(r.inverted_before, 6);
+  EXPECT_EQ(r.inverted_after, 6);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(r.image, flat);
+}
+
+TEST(Untangle, RejectsBadInput) {
+  const TetMesh m = test::tet_grid(1);
+  EXPECT_THROW(untangle(m, m.V, std::vector<char>(7, 0)), InvalidInput);
+  EXPECT_THROW(untangle(m, Eigen::MatrixX3d::Zero(3, 3), std::vector<char>(8, 0)), InvalidInput);
+  Eigen::MatrixX3d nan = m.V;
+  nan(2, 1) = std::nan("");
+  EXPECT_THROW(untangle(m, nan, std::vector<char>(8, 0)), InvalidInput);
+  EXPECT_THROW(untangle_energy(m, m.V, 0), InvalidInput);
+  TetMesh inverted = m;
+  std::swap(inverted.T(0, 0), inverted.T(0, 1));
+  EXPECT_THROW(untangle(inverted, m.V, std::vector<char>(8, 0)), InvalidInput);
+}
+
+}  // namespace
+}  // namespace polyhex

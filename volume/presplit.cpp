@@ -1,0 +1,149 @@
+#include "presplit.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "core/error.h"
+#include "tet_laplacian.h"
+
+namespace polyhex {
+namespace {
+
+using Tet = std::array<int, 4>;
+
+std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// Growing mesh with vertex -> tet incidence, kept exact under the two splits.
+struct Work {
+  std::vector<Eigen::Vector3d> V;
+  std::vector<Tet> T;
+  std::vector<std::vector<int>> tets_of;  // per vertex, the tets using it
+
+  int add_vertex(const Eigen::Vector3d& p) {
+    V.push_back(p);
+    tets_of.emplace_back();
+    return static_cast<int>(V.size()) - 1;
+  }
+  int add_tet(const Tet& t) {
+    T.push_back(t);
+    const int id = static_cast<int>(T.size()) - 1;
+    for (int v : t) tets_of[static_cast<size_t>(v)].push_back(id);
+    return id;
+  }
+  void replace_in_list(int v, int old_tet, int new_tet) {
+    auto& list = tets_of[static_cast<size_t>(v)];
+    *std::find(list.begin(), list.end(), old_tet) = new_tet;
+  }
+
+  // Tet t = (.. a .. b ..) becomes (.. a .. m ..) and a new tet (.. m .. b ..) is appended: replacing
+  // one vertex of a tet by a point of the segment towards another keeps the orientation.
+  void split_edge(int a, int b) {
+    std::vector<int> around;
+    for (int t : tets_of[static_cast<size_t>(a)]) {
+      const Tet& q = T[static_cast<size_t>(t)];
+      if (std::find(q.begin(), q.end(), b) != q.end()) around.push_back(t);
+    }
+    const int m = add_vertex(0.5 * (V[static_cast<size_t>(a)] + V[static_cast<size_t>(b)]));
+    for (int t : around) {
+      Tet other = T[static_cast<size_t>(t)];
+      for (int& v : other)
+        if (v == a) v = m;  // uses b, m and the two others
+      for (int& v : T[static_cast<size_t>(t)])
+        if (v == b) v = m;  // tet t now uses a, m and the two others
+      T.push_back(other);
+      const int id = static_cast<int>(T.size()) - 1;
+      replace_in_list(b, t, id);
+      tets_of[static_cast<size_t>(m)].push_back(t);
+      for (int v : other)
+        if (v != b) tets_of[static_cast<size_t>(v)].push_back(id);
+    }
+  }
+
+  // Tet t = (a b c d) with centroid m becomes (m b c d), (a m c d), (a b m d), (a b c m).
+  void split_tet(int t) {
+    const Tet q = T[static_cast<size_t>(t)];
+    const Eigen::Vector3d c = 0.25 * (V[static_cast<size_t>(q[0])] + V[static_cast<size_t>(q[1])] +
+                                      V[static_cast<size_t>(q[2])] + V[static_cast<size_t>(q[3])]);
+    const int m = add_vertex(c);
+    // Tet t keeps index t as (m b c d): vertex a leaves it.
+    auto& list_a = tets_of[static_cast<size_t>(q[0])];
+    list_a.erase(std::find(list_a.begin(), list_a.end(), t));
+    T[static_cast<size_t>(t)][0] = m;
+    tets_of[static_cast<size_t>(m)].push_back(t);
+    for (int k = 1; k < 4; ++k) {
+      Tet r = q;
+      r[static_cast<size_t>(k)] = m;
+      add_tet(r);
+    }
+  }
+};
+
+}  // namespace
+
+PresplitResult presplit(const TetMesh& mesh) {
+  check_tet_indices(mesh);
+  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t)
+    if (!(tet_signed_volume(mesh.V.row(mesh.T(t, 0)), mesh.V.row(mesh.T(t, 1)), mesh.V.row(mesh.T(t, 2)),
+                            mesh.V.row(mesh.T(t, 3))) > 0))
+      throw InvalidInput("presplit: tet " + std::to_string(t) + " has non-positive volume");
+  std::vector<char> on_boundary(static_cast<size_t>(mesh.V.rows()), 0);
+  for (int v : boundary_vertices(mesh)) on_boundary[static_cast<size_t>(v)] = 1;
+  std::unordered_set<std::uint64_t> boundary_edges;
+  const Eigen::MatrixX3i B = boundary_faces(mesh);
+  for (Eigen::Index f = 0; f < B.rows(); ++f)
+    for (int k = 0; k < 3; ++k) boundary_edges.insert(edge_key(B(f, k), B(f, (k + 1) % 3)));
+
+  Work w;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) w.add_vertex(mesh.V.row(v).transpose());
+  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) w.add_tet({mesh.T(t, 0), mesh.T(t, 1), mesh.T(t, 2), mesh.T(t, 3)});
+  auto boundary = [&](int v) { return static_cast<size_t>(v) < on_boundary.size() && on_boundary[static_cast<size_t>(v)]; };
+
+  PresplitResult result;
+  // New vertices are interior, so neither split creates a new interior edge between two boundary
+  // vertices; an edge split removes every all-boundary tet around that edge. The loop therefore
+  // ends after one pass of each; it is written as a loop so that this reasoning is checked.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::uint64_t> to_split;
+    std::unordered_set<std::uint64_t> seen;
+    for (const Tet& q : w.T)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          const int a = q[static_cast<size_t>(i)], b = q[static_cast<size_t>(j)];
+          if (!boundary(a) || !boundary(b)) continue;
+          const std::uint64_t key = edge_key(a, b);
+          if (boundary_edges.count(key) || !seen.insert(key).second) continue;
+          to_split.push_back(key);
+        }
+    std::sort(to_split.begin(), to_split.end());  // deterministic vertex numbering
+    for (std::uint64_t key : to_split) w.split_edge(static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu));
+    result.split_edges += static_cast<int>(to_split.size());
+    changed |= !to_split.empty();
+
+    const int tet_count = static_cast<int>(w.T.size());
+    for (int t = 0; t < tet_count; ++t) {
+      const Tet& q = w.T[static_cast<size_t>(t)];
+      if (boundary(q[0]) && boundary(q[1]) && boundary(q[2]) && boundary(q[3])) {
+        w.split_tet(t);
+        ++result.split_tets;
+        changed = true;
+      }
+    }
+  }
+
+  result.mesh.V.resize(static_cast<Eigen::Index>(w.V.size()), 3);
+  for (size_t v = 0; v < w.V.size(); ++v) result.mesh.V.row(static_cast<Eigen::Index>(v)) = w.V[v].transpose();
+  result.mesh.T.resize(static_cast<Eigen::Index>(w.T.size()), 4);
+  for (size_t t = 0; t < w.T.size(); ++t)
+    for (int k = 0; k < 4; ++k) result.mesh.T(static_cast<Eigen::Index>(t), k) = w.T[t][static_cast<size_t>(k)];
+  return result;
+}
+
+}  // namespace polyhex

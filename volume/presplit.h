@@ -1,0 +1,25 @@
+#pragma once
+// Refinement of a tet mesh before its boundary is mapped onto a polycube: no tet and no interior
+// edge may have all its vertices on the boundary, or the boundary map alone would decide its image
+// and crush it flat (a tet whose 4 boundary vertices land on one polycube face) or fold it.
+#include "core/mesh.h"
+
+namespace polyhex {
+
+struct PresplitResult {
+  TetMesh mesh;          ///< the refined mesh: input vertices first, unmoved, then the new ones
+  int split_edges = 0;   ///< interior edges split at their midpoint
+  int split_tets = 0;    ///< tets split at their centroid
+};
+
+/// Splits (a) every interior edge whose two endpoints are boundary vertices, at its midpoint,
+/// together with every tet around it (each in two), then (b) every tet whose 4 vertices are on the
+/// boundary, at its centroid (into 4). Repeats until neither is left. The new vertices are interior
+/// and appended after the input ones, so boundary vertex indices, boundary faces and the
+/// positions of the input vertices do not change. Every output tet has positive volume and the
+/// total volume is preserved up to rounding.
+/// Precondition: `mesh` is a manifold tetrahedralization of a solid (each face in at most 2 tets).
+/// @throws InvalidInput if a tet references a vertex out of range or has non-positive volume
+PresplitResult presplit(const TetMesh& mesh);
+
+}  // namespace polyhex

@@ -1,0 +1,187 @@
+#include "untangle.h"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+#include "harmonic_map.h"
+#include "lbfgs.h"
+#include "tet_laplacian.h"
+
+namespace polyhex {
+namespace {
+
+// chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2, written without cancellation for D < 0, where it is
+// tiny and positive: it is what keeps the energy finite (and huge) on inverted tets.
+double chi(double D, double eps) {
+  const double s = std::sqrt(eps * eps + D * D);
+  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
+}
+
+// Per tet: inverse of the reference edge matrix (columns: edges from vertex 0) and weight.
+struct Reference {
+  std::vector<Eigen::Matrix3d> Rinv;
+  std::vector<double> weight;
+};
+
+Eigen::Matrix3d edge_matrix(const Eigen::MatrixX3d& X, const TetMesh& mesh, Eigen::Index t) {
+  Eigen::Matrix3d E;
+  const Eigen::Vector3d p0 = X.row(mesh.T(t, 0));
+  for (int k = 0; k < 3; ++k) E.col(k) = X.row(mesh.T(t, k + 1)).transpose() - p0;
+  return E;
+}
+
+void check_inputs(const TetMesh& mesh, const Eigen::MatrixX3d& image) {
+  if (image.rows() != mesh.V.rows())
+    throw InvalidInput("untangle: image has " + std::to_string(image.rows()) + " rows for " +
+                       std::to_string(mesh.V.rows()) + " vertices");
+  for (Eigen::Index v = 0; v < image.rows(); ++v)
+    if (!image.row(v).allFinite()) throw InvalidInput("untangle: image of vertex " + std::to_string(v) + " is not finite");
+  check_tet_indices(mesh);
+}
+
+Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, const UntangleOptions& opt) {
+  // Regular tet of unit edge: volume sqrt(2)/12.
+  static const double kRegularVolume = std::sqrt(2.0) / 12;
+  Eigen::Matrix3d regular;
+  regular.col(0) << 1, 0, 0;
+  regular.col(1) << 0.5, std::sqrt(3.0) / 2, 0;
+  regular.col(2) << 0.5, std::sqrt(3.0) / 6, std::sqrt(2.0 / 3.0);
+
+  const Eigen::Index n = mesh.T.rows();
+  std::vector<Eigen::Matrix3d> R(static_cast<size_t>(n));
+  std::vector<double> vol(static_cast<size_t>(n));
+  double total = 0;
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const Eigen::Matrix3d E = edge_matrix(mesh.V, mesh, t);
+    const double v = E.determinant() / 6;
+    if (!(v > 0)) throw InvalidInput("untangle: reference tet " + std::to_string(t) + " has non-positive volume");
+    R[static_cast<size_t>(t)] = opt.reference == ReferenceShape::Input ? E : std::cbrt(v / kRegularVolume) * regular;
+    vol[static_cast<size_t>(t)] = v;
+    total += v;
+  }
+  const double image_volume = opt.normalize_volume ? image_volumes(mesh, image).sum() : 0.0;
+  // Scaling all references by s multiplies every J by 1/s; choose s so that sum w_t det J_t = sum w_t.
+  const double s = image_volume > 0 ? std::cbrt(image_volume / total) : 1.0;
+  Reference ref;
+  ref.Rinv.resize(static_cast<size_t>(n));
+  ref.weight.resize(static_cast<size_t>(n));
+  for (size_t t = 0; t < static_cast<size_t>(n); ++t) {
+    ref.Rinv[t] = (s * R[t]).inverse();
+    ref.weight[t] = s * s * s * vol[t];
+  }
+  return ref;
+}
+
+// E at X; adds dE/dX into *grad (#V x 3, zeroed here) when grad is given.
+double energy(const TetMesh& mesh, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
+              Eigen::MatrixX3d* grad, double* min_det) {
+  if (grad) grad->setZero(X.rows(), 3);
+  double E = 0, dmin = std::numeric_limits<double>::infinity();
+  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) {
+    const Eigen::Matrix3d& Rinv = ref.Rinv[static_cast<size_t>(t)];
+    const double w = ref.weight[static_cast<size_t>(t)];
+    const Eigen::Matrix3d J = edge_matrix(X, mesh, t) * Rinv;
+    // Cofactor matrix: d det J / d J.
+    Eigen::Matrix3d C;
+    C.row(0) = J.row(1).cross(J.row(2));
+    C.row(1) = J.row(2).cross(J.row(0));
+    C.row(2) = J.row(0).cross(J.row(1));
+    const double D = J.row(0).dot(C.row(0));
+    dmin = std::min(dmin, D);
+    const double c = chi(D, eps);
+    const double dc = c / std::sqrt(eps * eps + D * D);  // d chi / d D
+    const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
+    const double tr = J.squaredNorm();
+    const double f = tr * c23;
+    const double g = (D * D + 1) / c;
+    E += w * (f + lambda * g);
+    if (!grad) continue;
+    const double dE_dD = w * (-2.0 / 3.0 * f / c * dc + lambda * (2 * D - g * dc) / c);
+    const Eigen::Matrix3d dE_dJ = (2 * w * c23) * J + dE_dD * C;
+    const Eigen::Matrix3d dE_dEdges = dE_dJ * Rinv.transpose();  // J = Edges * Rinv
+    for (int k = 0; k < 3; ++k) grad->row(mesh.T(t, k + 1)) += dE_dEdges.col(k).transpose();
+    grad->row(mesh.T(t, 0)) -= dE_dEdges.rowwise().sum().transpose();
+  }
+  if (min_det) *min_det = dmin;
+  return E;
+}
+
+}  // namespace
+
+UntangleEnergy untangle_energy(const TetMesh& mesh, const Eigen::MatrixX3d& image, double eps,
+                               const UntangleOptions& opt) {
+  check_inputs(mesh, image);
+  if (!(eps > 0)) throw InvalidInput("untangle: eps must be positive, got " + std::to_string(eps));
+  const Reference ref = make_reference(mesh, image, opt);
+  UntangleEnergy out;
+  out.value = energy(mesh, ref, image, eps, opt.lambda, &out.gradient, &out.min_det);
+  return out;
+}
+
+UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
+                        const UntangleOptions& opt) {
+  check_inputs(mesh, image);
+  if (is_fixed.size() != static_cast<size_t>(mesh.V.rows()))
+    throw InvalidInput("untangle: " + std::to_string(is_fixed.size()) + " fixed flags for " +
+                       std::to_string(mesh.V.rows()) + " vertices");
+  const Reference ref = make_reference(mesh, image, opt);
+
+  UntangleResult result;
+  result.image = image;
+  result.inverted_before = count_inverted(mesh, image);
+  std::vector<Eigen::Index> free_vertices;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (!is_fixed[static_cast<size_t>(v)]) free_vertices.push_back(v);
+
+  Eigen::MatrixX3d& X = result.image;  // fixed rows are never written
+  Eigen::MatrixX3d G;
+  auto scatter = [&](const Eigen::VectorXd& x) {
+    for (size_t i = 0; i < free_vertices.size(); ++i) X.row(free_vertices[i]) = x.segment<3>(3 * static_cast<Eigen::Index>(i));
+  };
+  Eigen::VectorXd x(3 * static_cast<Eigen::Index>(free_vertices.size()));
+  for (size_t i = 0; i < free_vertices.size(); ++i) x.segment<3>(3 * static_cast<Eigen::Index>(i)) = X.row(free_vertices[i]);
+
+  double eps = opt.initial_eps, min_det = 0;
+  energy(mesh, ref, X, eps, opt.lambda, nullptr, &min_det);
+  LbfgsOptions lbfgs;
+  lbfgs.max_iterations = opt.max_inner;
+  lbfgs.memory = opt.lbfgs_memory;
+  lbfgs.f_tolerance = opt.inner_tolerance;
+  lbfgs.g_tolerance = opt.inner_tolerance;
+  // First trial step: a tenth of a typical edge of the image.
+  lbfgs.first_step = 0.1 * bounding_box_diagonal(image) / std::cbrt(std::max<double>(1, static_cast<double>(mesh.T.rows())));
+
+  if (!free_vertices.empty()) {
+    for (int outer = 0; outer < opt.max_outer; ++outer) {
+      const Objective objective = [&](const Eigen::VectorXd& y, Eigen::VectorXd& grad) {
+        scatter(y);
+        const double E = energy(mesh, ref, X, eps, opt.lambda, &G, nullptr);
+        for (size_t i = 0; i < free_vertices.size(); ++i) grad.segment<3>(3 * static_cast<Eigen::Index>(i)) = G.row(free_vertices[i]);
+        return E;
+      };
+      const double E_prev = energy(mesh, ref, X, eps, opt.lambda, nullptr, nullptr);
+      const LbfgsResult r = minimize_lbfgs(objective, x, lbfgs);
+      x = r.x;
+      scatter(x);
+      result.inner_iterations += r.iterations;
+      ++result.iterations;
+      result.eps = eps;
+      const double E = energy(mesh, ref, X, eps, opt.lambda, nullptr, &min_det);
+      if (min_det > 0 && count_inverted(mesh, X) == 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E))
+        break;
+      // Paper, section 4: aim chi(min det, eps_next) at (1 - sigma) chi(min det, eps), sigma measuring
+      // how much this iteration still gained; once every det exceeds that target eps can vanish.
+      const double sigma = std::max(1 - E / E_prev, 0.1);
+      const double mu = (1 - sigma) * chi(min_det, eps);
+      eps = min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
+    }
+  }
+  energy(mesh, ref, X, std::max(eps, 1e-300), opt.lambda, nullptr, &result.min_det);
+  result.inverted_after = count_inverted(mesh, X);
+  return result;
+}
+
+}  // namespace polyhex

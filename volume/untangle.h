@@ -1,0 +1,74 @@
+#pragma once
+// Foldover-free untangling of a tet map with fixed vertices, after Garanzha, Kaporin, Kudryavtseva,
+// Protais, Ray, Sokolov, "Foldover-free maps in 50 lines of code", ACM TOG 40(4), SIGGRAPH 2021.
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace polyhex {
+
+/// What each tet's Jacobian is measured against.
+enum class ReferenceShape {
+  Input,    ///< the tet of `mesh` itself: the best map is a similarity on every tet
+  Regular,  ///< a regular tet of the volume of the tet of `mesh`: the best image tets are regular
+};
+
+struct UntangleOptions {
+  int max_outer = 100;          ///< outer iterations (each one eps update) at most
+  int max_inner = 200;          ///< L-BFGS iterations per outer iteration at most
+  double lambda = 0.5;          ///< weight of the volume term against the shape term
+  /// Regular by default: Input makes sliver input tets (TetGen without quality bound, presplit
+  /// halves) ill-conditioned references; on such a ball mapped onto a cube Input stalled with 4 of
+  /// 3446 tets inverted after 100 outer iterations where Regular untangled all in 22.
+  ReferenceShape reference = ReferenceShape::Regular;
+  bool normalize_volume = true; ///< scale all references so that their total volume is the image's
+  double initial_eps = 1;       ///< eps of the first outer iteration (det J is normalized to ~1)
+  double energy_tolerance = 1e-5;  ///< stop once fold-free and an outer iteration lowers E by less (relative)
+  double inner_tolerance = 1e-9;   ///< L-BFGS stops when a step lowers E by less (relative), or
+                                   ///< when max |gradient| fell by this factor
+  int lbfgs_memory = 10;        ///< L-BFGS correction pairs
+};
+
+struct UntangleResult {
+  Eigen::MatrixX3d image;    ///< #V x 3; rows of fixed vertices copied bit for bit from the input
+  int inverted_before = 0;   ///< tets of the input image with signed volume <= 0 (count_inverted)
+  int inverted_after = 0;    ///< same for `image`
+  int iterations = 0;        ///< outer iterations performed
+  int inner_iterations = 0;  ///< L-BFGS iterations of all outer iterations together
+  double min_det = 0;        ///< min det J over the tets of `image` (J normalized, see untangle_energy)
+  double eps = 0;            ///< eps of the last outer iteration
+};
+
+/// Moves the free vertices of `image` to a map without inverted tets, fixed vertices untouched.
+/// Minimizes, over the free vertices, E = sum_t w_t [tr(J^T J) / chi(det J)^(2/3)
+/// + lambda (det J^2 + 1) / chi(det J)] with chi(D) = (D + sqrt(eps^2 + D^2)) / 2, J the Jacobian of
+/// the map from tet t's reference shape to its image and w_t the reference volume, by L-BFGS, and
+/// lowers eps between outer iterations from the minimum det J as in the paper, until no tet is
+/// inverted and E stalls, or max_outer. With opt.normalize_volume the references are scaled together
+/// so that their total volume is the total signed volume of the image (when positive), which makes
+/// the weighted average of det J 1 whatever the size of the image; with all boundary vertices fixed
+/// that volume does not depend on the free vertices.
+/// A fold-free map need not exist (e.g. a tet whose 4 vertices are fixed on a plane; see
+/// presplit()): the result then reports inverted_after > 0; that is not an error.
+/// @param mesh      reference tets, positive volume
+/// @param image     #V x 3 initial map, finite
+/// @param is_fixed  #V flags, nonzero for vertices that must not move
+/// @throws InvalidInput on sizes that do not match, non-finite image, bad tets
+UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
+                        const UntangleOptions& opt = {});
+
+/// The energy E minimized by untangle() at `image` for a given eps (with opt.lambda,
+/// opt.reference and opt.normalize_volume), with its gradient over all vertices. The gradient is
+/// taken with the references held fixed: with normalize_volume it omits the dependence of the
+/// normalization on the image volume, which vanishes for the free vertices when the boundary is
+/// fixed.
+struct UntangleEnergy {
+  double value = 0;           ///< E
+  Eigen::MatrixX3d gradient;  ///< #V x 3, dE / d image
+  double min_det = 0;         ///< min det J over the tets
+};
+/// @throws InvalidInput like untangle(), or if eps <= 0
+UntangleEnergy untangle_energy(const TetMesh& mesh, const Eigen::MatrixX3d& image, double eps,
+                               const UntangleOptions& opt = {});
+
+}  // namespace polyhex
