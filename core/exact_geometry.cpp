@@ -1,10 +1,15 @@
 #include "exact_geometry.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace polyhex {
 namespace {
@@ -70,6 +75,26 @@ std::vector<std::pair<int, int>> self_intersecting_pairs(const TriMesh& mesh, co
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);
   std::sort(pairs.begin(), pairs.end());
   return pairs;
+}
+
+Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMesh& surface) {
+  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  std::vector<Triangle> triangles;
+  triangles.reserve(surface.F.rows());
+  for (Eigen::Index f = 0; f < surface.F.rows(); ++f)
+    triangles.emplace_back(point(surface.V, surface.F(f, 0)), point(surface.V, surface.F(f, 1)), point(surface.V, surface.F(f, 2)));
+  Tree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+  Eigen::VectorXd d(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    d[i] = std::sqrt(CGAL::to_double(tree.squared_distance(Point(points(i, 0), points(i, 1), points(i, 2)))));
+  return d;
+}
+
+double hausdorff_distance(const TriMesh& a, const TriMesh& b) {
+  if (a.F.rows() == 0 || b.F.rows() == 0) return std::numeric_limits<double>::infinity();
+  return std::max(distances_to_surface(a.V, b).maxCoeff(), distances_to_surface(b.V, a).maxCoeff());
 }
 
 }  // namespace polyhex

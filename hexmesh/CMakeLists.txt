@@ -1,5 +1,7 @@
 add_library(polyhex_hexmesh
-  hex_quality.cpp)
+  hex_quality.cpp
+  tet_locator.cpp
+  hex_extraction.cpp)
 add_library(polyhex::hexmesh ALIAS polyhex_hexmesh)
 target_link_libraries(polyhex_hexmesh PUBLIC polyhex::volume)
 polyhex_warnings(polyhex_hexmesh)
