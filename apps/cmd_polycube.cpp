@@ -71,7 +71,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
                   {"aligned", opt.align}}},
                 {"surface_map",
                  {{"initial", distortion_json(m.distortion)}, {"final", distortion_json(m.distortion)},
-                  {"flipped_triangles", m.flipped}, {"iterations", 0}, {"optimized", false}, {"alpha", args->alpha},
+                  {"flipped_triangles", m.flipped}, {"degenerate_images", m.degenerate}, {"iterations", 0}, {"optimized", false}, {"alpha", args->alpha},
                   {"vertices", m.surface.V.rows()}, {"added_vertices", m.surface.V.rows() - in.report.vertices}}},
                 {"timings_s", {{"polycube", m.seconds_domain}, {"layout", m.seconds_layout}, {"surface_map", m.seconds_map},
                                {"total", progress.total_seconds()}}},

@@ -3,6 +3,8 @@
 #include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <functional>
+#include <limits>
 #include <unordered_map>
 
 #include "core/axis.h"
@@ -57,27 +59,27 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d)
       }
     if (interior.empty()) continue;
     const Eigen::Vector3d normal = label_normal(d.axis[q]);
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      // Edge weights of the patch: cotangent, or clamped positive on the second attempt.
+    const int plane_axis = label_axis(d.axis[q]);
+    const double plane = d.V(d.Q(q, 0), plane_axis);
+    const auto& T = tris[q];
+    // Cotangent weight of the edge opposite corner k of each patch triangle.
+    std::vector<std::array<double, 3>> cot_w(T.size());
+    double mean = 0;
+    for (size_t i = 0; i < T.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        cot_w[i][k] = 0.5 * cot(m.V.row(m.F(T[i], (k + 1) % 3)), m.V.row(m.F(T[i], (k + 2) % 3)), m.V.row(m.F(T[i], k)));
+        mean += std::abs(cot_w[i][k]);
+      }
+    mean /= std::max<double>(1.0, 3.0 * T.size());
+    // Solves the patch with weights w(i, k) for the edge opposite corner k of triangle i; false if singular.
+    auto solve = [&](const std::function<double(size_t, int)>& w) {
       std::vector<Eigen::Triplet<double>> trip;
       Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(interior.size()), 3);
-      std::vector<std::array<double, 3>> w(tris[q].size());
-      double mean = 0;
-      for (size_t i = 0; i < tris[q].size(); ++i) {
-        const int t = tris[q][i];
+      for (size_t i = 0; i < T.size(); ++i)
         for (int k = 0; k < 3; ++k) {
-          const int a = m.F(t, (k + 1) % 3), b = m.F(t, (k + 2) % 3), o = m.F(t, k);
-          w[i][k] = 0.5 * cot(m.V.row(a), m.V.row(b), m.V.row(o));
-          mean += std::abs(w[i][k]);
-        }
-      }
-      mean /= std::max<double>(1.0, 3.0 * tris[q].size());
-      for (size_t i = 0; i < tris[q].size(); ++i) {
-        const int t = tris[q][i];
-        for (int k = 0; k < 3; ++k) {
-          const int a = m.F(t, (k + 1) % 3), b = m.F(t, (k + 2) % 3);
-          const double wk = attempt == 0 ? w[i][k] : std::max(w[i][k], 1e-3 * mean);
-          for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+          const int x0 = m.F(T[i], (k + 1) % 3), y0 = m.F(T[i], (k + 2) % 3);
+          const double wk = w(i, k);
+          for (const auto& [x, y] : {std::pair{x0, y0}, std::pair{y0, x0}}) {
             if (fixed[x]) continue;
             const int ix = local.at(x);
             trip.emplace_back(ix, ix, wk);
@@ -85,25 +87,80 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d)
             else trip.emplace_back(ix, local.at(y), -wk);
           }
         }
-      }
       Eigen::SparseMatrix<double> L(static_cast<Eigen::Index>(interior.size()), static_cast<Eigen::Index>(interior.size()));
       L.setFromTriplets(trip.begin(), trip.end());
       Eigen::MatrixXd X;
       try {
         X = CholeskySolver(L).solve(B);
       } catch (const SolverError&) {
-        if (attempt == 0) continue;
-        throw;
+        return false;
       }
-      // The facet plane coordinate is constant; keep it exact.
-      const int a = label_axis(d.axis[q]);
       for (size_t i = 0; i < interior.size(); ++i) {
         out.U.row(interior[i]) = X.row(static_cast<Eigen::Index>(i));
-        out.U(interior[i], a) = d.V(d.Q(q, 0), a);
+        out.U(interior[i], plane_axis) = plane;  // the facet plane coordinate is constant; keep it exact
       }
-      if (!folded(out.U, m.F, tris[q], normal)) break;
-      if (attempt == 0) ++out.positive_weight_patches;
-      else throw MeshingError("patch map: facet " + std::to_string(q) + " folds even with positive weights");
+      return true;
+    };
+    auto positive = [&](size_t i, int k) { return std::max(cot_w[i][k], 1e-3 * mean); };
+    if (!solve([&](size_t i, int k) { return cot_w[i][k]; }) || folded(out.U, m.F, T, normal)) {
+      ++out.positive_weight_patches;
+      if (!solve(positive) || folded(out.U, m.F, T, normal))
+        throw MeshingError("patch map: facet " + std::to_string(q) + " folds even with positive weights");
+    }
+    // Crowding: a harmonic map of a long protrusion squeezes it exponentially. Where triangles are
+    // crushed, reweight the edges by the stretch at their ends (after Yoshizawa et al. 2004, made
+    // symmetric), which keeps the weights positive and so the map bijective.
+    auto worst_ratio = [&](std::vector<double>* vertex_stretch) {
+      double area_s = 0, area_u = 0;
+      std::vector<double> as(T.size()), au(T.size());
+      for (size_t i = 0; i < T.size(); ++i) {
+        const int t = T[i];
+        as[i] = 0.5 * (m.V.row(m.F(t, 1)) - m.V.row(m.F(t, 0))).cross(m.V.row(m.F(t, 2)) - m.V.row(m.F(t, 0))).norm();
+        au[i] = 0.5 * (out.U.row(m.F(t, 1)) - out.U.row(m.F(t, 0))).cross(out.U.row(m.F(t, 2)) - out.U.row(m.F(t, 0))).norm();
+        area_s += as[i];
+        area_u += au[i];
+      }
+      double worst = std::numeric_limits<double>::infinity();
+      std::unordered_map<int, std::pair<double, double>> acc;  // vertex -> (sum A sigma^2, sum A)
+      for (size_t i = 0; i < T.size(); ++i) {
+        const double ratio = (au[i] / area_u) / std::max(as[i] / area_s, 1e-300);
+        worst = std::min(worst, ratio);
+        if (vertex_stretch) {
+          const double sigma2 = 1.0 / std::max(ratio, 1e-30);  // surface area per image area
+          for (int k = 0; k < 3; ++k) {
+            auto& [num, den] = acc[m.F(T[i], k)];
+            num += as[i] * sigma2;
+            den += as[i];
+          }
+        }
+      }
+      if (vertex_stretch)
+        for (const auto& [v, nd] : acc) (*vertex_stretch)[v] = std::sqrt(nd.first / nd.second);
+      return worst;
+    };
+    std::vector<double> stretch(nv, 1.0);
+    double worst = worst_ratio(&stretch);
+    if (worst < 1e-3) {
+      ++out.reweighted_patches;
+      std::vector<double> scale(T.size() * 3, 1.0);
+      for (int iteration = 0; iteration < 12 && worst < 1e-1; ++iteration) {
+        for (size_t i = 0; i < T.size(); ++i)
+          for (int k = 0; k < 3; ++k) {
+            const int x = m.F(T[i], (k + 1) % 3), y = m.F(T[i], (k + 2) % 3);
+            scale[3 * i + k] /= std::sqrt(stretch[x] * stretch[y]);
+          }
+        const Eigen::MatrixX3d before = out.U;
+        if (!solve([&](size_t i, int k) { return positive(i, k) * scale[3 * i + k]; }) || folded(out.U, m.F, T, normal)) {
+          out.U = before;
+          break;
+        }
+        const double next = worst_ratio(&stretch);
+        if (next <= worst) {
+          out.U = before;
+          break;
+        }
+        worst = next;
+      }
     }
   }
   return out;
@@ -116,6 +173,14 @@ int flipped_triangles(const SurfaceLayout& layout, const PolycubeDomain& d, cons
     const Eigen::Vector3d a = U.row(F(t, 0)), b = U.row(F(t, 1)), c = U.row(F(t, 2));
     if ((b - a).cross(c - a).dot(label_normal(d.axis[layout.face_patch[t]])) <= 0) ++n;
   }
+  return n;
+}
+
+int degenerate_images(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& U) {
+  const double diag = bounding_box_diagonal(U);
+  int n = 0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    n += 0.5 * (U.row(F(t, 1)) - U.row(F(t, 0))).cross(U.row(F(t, 2)) - U.row(F(t, 0))).norm() <= 1e-14 * diag * diag;
   return n;
 }
 

@@ -9,6 +9,7 @@ namespace polyhex {
 struct PatchMapResult {
   Eigen::MatrixX3d U;            ///< #V image of every layout vertex, on the domain
   int positive_weight_patches = 0;  ///< patches where the cotangent map folded and positive weights replaced it
+  int reweighted_patches = 0;       ///< patches whose crushed triangles were relieved by stretch reweighting
 };
 
 /// Each path is mapped to its polycube edge by arc length; the interior of each patch by a discrete
@@ -19,8 +20,12 @@ struct PatchMapResult {
 /// @throws MeshingError if a triangle is still folded (a bug).
 PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& domain);
 
-/// Triangles whose image is degenerate or faces against their facet's outward axis.
+/// Triangles whose image faces against (or along, with zero area) their facet's outward axis.
 int flipped_triangles(const SurfaceLayout& layout, const PolycubeDomain& domain, const Eigen::MatrixX3d& U);
+
+/// Triangles whose image area is at most 1e-14 diag^2 (diag: of the images' bounding box), as
+/// ../shared/checks/mapcheck.py counts them: crushed by the crowding of harmonic maps.
+int degenerate_images(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& U);
 
 /// Area-weighted means of the Tarini et al. distortions of CONTRACT.md, the domain scaled to the
 /// surface's area; per-triangle values in `angle` and `area` when given.

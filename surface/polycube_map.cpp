@@ -41,7 +41,12 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   out.flipped = flipped_triangles(out.layout, out.seed.domain, maps.U);
   out.distortion = map_distortion(out.surface, out.U);
   out.seconds_map = since(t);
+  out.degenerate = degenerate_images(out.surface.F, out.U);
   if (out.flipped) throw MeshingError("polycube map: " + std::to_string(out.flipped) + " flipped triangles");
+  if (out.degenerate)
+    throw MeshingError("polycube map: " + std::to_string(out.degenerate) +
+                       " triangles are crushed to zero area on the polycube (harmonic crowding in a patch that is "
+                       "too small for its part of the surface); a larger --corners budget may help");
   return out;
 }
 

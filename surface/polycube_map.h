@@ -20,6 +20,7 @@ struct PolycubeMap {
   Eigen::MatrixX3d U;      ///< #surface.V images on the domain, output coordinates
   Distortion distortion;   ///< of the map, per CONTRACT.md
   int flipped = 0;         ///< triangles whose image faces against its facet's axis
+  int degenerate = 0;      ///< triangles whose image area is (numerically) zero
   double seconds_domain = 0, seconds_layout = 0, seconds_map = 0;
 };
 

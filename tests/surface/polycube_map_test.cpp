@@ -20,6 +20,8 @@ void expect_valid_map(const std::string& name, const TriMesh& input, const Polyc
   SCOPED_TRACE(name);
   const auto& d = m.seed.domain;
   EXPECT_EQ(m.flipped, 0);
+  EXPECT_EQ(m.degenerate, 0);
+  EXPECT_EQ(degenerate_images(m.surface.F, m.U), 0);
   EXPECT_EQ(m.surface.V.topRows(input.V.rows()), input.V);
   const double diag = bounding_box_diagonal(m.domain_V);
   std::vector<double> image_area(d.Q.rows(), 0.0);
@@ -47,12 +49,8 @@ void expect_valid_map(const std::string& name, const TriMesh& input, const Polyc
 }
 
 TEST(PolycubeMap, BoxMapsOntoItselfWithDistortionOne) {
-  // A finely triangulated box: its own polycube; the map is the identity up to scale.
-  TriMesh box = make_example("sphere", {24});
-  SurfaceReport r;
+  // A box is its own polycube; the map is the identity up to scale.
   const TriMesh cube = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 1));
-  (void)r;
-  (void)box;
   const PolycubeMap m = polycube_map(cube, 0, {8});
   expect_valid_map("box", cube, m);
   EXPECT_EQ(m.seed.domain.V.rows(), 8);
