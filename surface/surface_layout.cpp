@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <queue>
+#include <random>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -145,7 +146,7 @@ Eigen::Vector3d closest_barycentric(const Vec& p, const Vec& a, const Vec& b, co
 
 class Tracer {
  public:
-  Tracer(const TriMesh& surface, const PolycubeDomain& d) : m_(surface), d_(d) {}
+  Tracer(const TriMesh& surface, const PolycubeDomain& d, unsigned seed) : m_(surface), d_(d), seed_(seed) {}
 
   SurfaceLayout run() {
     insert_corners();
@@ -237,7 +238,13 @@ class Tracer {
   std::vector<int> tracing_order() const {
     std::vector<int> order(d_.E.rows());
     std::iota(order.begin(), order.end(), 0);
-    auto length = [&](int e) { return (m_.V[corner_vertex_[d_.E(e, 0)]] - m_.V[corner_vertex_[d_.E(e, 1)]]).norm(); };
+    // Later attempts perturb the lengths: another spanning tree, another order.
+    std::mt19937 rng(seed_);
+    std::uniform_real_distribution<double> jitter(1.0, seed_ == 0 ? 1.0 : 2.0);
+    std::vector<double> lengths(d_.E.rows());
+    for (Eigen::Index e = 0; e < d_.E.rows(); ++e)
+      lengths[e] = jitter(rng) * (m_.V[corner_vertex_[d_.E(e, 0)]] - m_.V[corner_vertex_[d_.E(e, 1)]]).norm();
+    auto length = [&](int e) { return lengths[e]; };
     std::sort(order.begin(), order.end(), [&](int x, int y) { return length(x) < length(y); });
     std::vector<int> parent(d_.V.rows());
     std::iota(parent.begin(), parent.end(), 0);
@@ -465,12 +472,23 @@ class Tracer {
   std::vector<std::vector<int>> paths_;
   std::unordered_set<uint64_t> path_edges_;
   int split_edges_ = 0, split_faces_ = 0;
+  unsigned seed_;
 };
 
 }  // namespace
 
-SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain) {
-  return Tracer(surface, domain).run();
+SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain, int attempts) {
+  // The tracing order decides which paths come first; on surfaces of higher genus an early path
+  // can wind around a handle so that a later one finds no room. Another order usually succeeds.
+  std::string first_error;
+  for (int a = 0; a < std::max(1, attempts); ++a) {
+    try {
+      return Tracer(surface, domain, static_cast<unsigned>(a)).run();
+    } catch (const MeshingError& e) {
+      if (first_error.empty()) first_error = e.what();
+    }
+  }
+  throw MeshingError(first_error + " (" + std::to_string(std::max(1, attempts)) + " tracing orders tried)");
 }
 
 }  // namespace polyhex

@@ -21,7 +21,8 @@ struct SurfaceLayout {
 /// of the domain around every corner: a spanning tree first, then the remaining edges, each within
 /// the sectors its corners allow (after Praun et al. 2001). Then checks that every patch is a disk
 /// bounded by its facet's paths in order.
+/// Tries up to `attempts` tracing orders (the first by length, the others perturbed).
 /// @throws MeshingError if a path cannot be traced or the layout does not match the domain.
-SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain);
+SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain, int attempts = 8);
 
 }  // namespace polyhex
