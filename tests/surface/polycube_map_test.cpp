@@ -74,18 +74,35 @@ TEST(PolycubeMap, Examples) {
   }
 }
 
-TEST(PolycubeMap, RealGenusZeroMeshes) {
+// Every benchmark mesh at budgets 8 (genus 0), 20 and 60: a valid map, or a refusal saying which
+// larger budget the polycube it found needs.
+TEST(PolycubeMap, RealMeshesAtBudgets) {
   POLYHEX_REQUIRE_SHARED();
-  for (const char* name : {"spot.obj", "bunny.obj", "fandisk.obj"})
+  const std::pair<const char*, int> meshes[] = {
+      {"spot.obj", 0},      {"goathead.obj", 0},  {"horse.off", 0},  {"max-planck.obj", 0},
+      {"fandisk.obj", 0},   {"bunny.obj", 0},     {"armadillo.obj", 0}, {"kitten.obj", 1},
+      {"rockerarm.obj", 1}, {"two-torus.off", 2}, {"3holes.off", 3},  {"fertility.off", 4}};
+  int maps = 0;
+  for (const auto& [name, genus] : meshes) {
+    const TriMesh s = read_surface(test::shared_mesh(name));
     for (int budget : {8, 20, 60}) {
-      const TriMesh s = read_surface(test::shared_mesh(name));
+      if (budget == 8 && genus > 0) continue;
       try {
-        const PolycubeMap m = polycube_map(s, 0, {budget});
+        const PolycubeMap m = polycube_map(s, genus, {budget});
         expect_valid_map(std::string(name) + " at " + std::to_string(budget), s, m);
+        EXPECT_LE(m.seed.domain.V.rows(), budget);
+        EXPECT_EQ(m.seed.domain.genus, genus);
+        ++maps;
       } catch (const MeshingError& e) {
-        ADD_FAILURE() << name << " at " << budget << ": " << e.what();
+        const std::string msg = e.what();
+        const auto at = msg.find("the smallest has ");
+        ASSERT_NE(at, std::string::npos) << name << " at " << budget << ": " << msg;
+        EXPECT_GT(std::stoi(msg.substr(at + 17)), budget) << msg;
+        EXPECT_GT(genus, 0) << "every genus-0 mesh fits 8 corners (a cube): " << msg;
       }
     }
+  }
+  EXPECT_GE(maps, 24);  // measured: all 21 genus-0 cases, kitten, rockerarm and two-torus at 60
 }
 
 }  // namespace
