@@ -4,6 +4,7 @@
 #   bash bench/polycube.sh [OUT.md]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/lib.sh
 BIN=${POLYHEX:-build/apps/polyhex}
 SHARED=${POLYHEX_SHARED_DIR:-../shared}
 OUT=${1:-bench/polycube.md}
@@ -17,20 +18,17 @@ for m in "$SHARED"/meshes/*.obj "$SHARED"/meshes/*.off; do
   for b in 8 20 60; do
     [ "$b" = 8 ] && [ "$genus" != 0 ] && continue
     d="$TMP/$name-$b"
-    status=0
-    /usr/bin/time -v "$BIN" --quiet polycube "$m" -o "$d" --corners "$b" 2>"$TMP/err" >/dev/null || status=$?
-    wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$TMP/err" | awk -F: '{ if (NF == 3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
-    rss=$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$TMP/err")
-    if [ "$status" = 0 ]; then
+    timed /dev/null "$TMP/err" "$BIN" --quiet polycube "$m" -o "$d" --corners "$b"
+    if [ "$STATUS" = 0 ]; then
       row=$(/usr/bin/python3 "$SHARED/checks/mapcheck.py" "$d" --budget "$b" | /usr/bin/python3 -c '
 import json, sys
 d = json.load(sys.stdin)
 print("%d | %d | %.3f | %.3f | %s" % (d["corners"], d["facets"], d["angle_distortion"], d["area_distortion"], "valid" if d["valid"] else "INVALID"))')
     else
       why=$(grep -v '^\s' "$TMP/err" | grep 'polyhex' | head -1 | sed 's/|/\\|/g' | cut -c1-120)
-      row="- | - | - | - | exit $status: $why"
+      row="- | - | - | - | exit $STATUS: $why"
     fi
-    rows+=("| $name | $tris | $genus | $b | $row | $wall | $rss |")
+    rows+=("| $name | $tris | $genus | $b | $row | $WALL | $RSS |")
     echo "${rows[-1]}" >&2
   done
 done

@@ -5,6 +5,7 @@
 #   bash bench/run.sh [OUT.md]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/lib.sh
 BIN=${POLYHEX:-build/apps/polyhex}
 SHARED=${POLYHEX_SHARED_DIR:-../shared}
 OUT=${1:-bench/results.md}
@@ -16,13 +17,9 @@ trap 'rm -rf "$TMP"' EXIT
 rows=()
 measure() {  # measure COMMAND-NAME MODEL TRIANGLES ARGS...
   local cmd=$1 model=$2 tris=$3; shift 3
-  local status=0
-  /usr/bin/time -v "$BIN" --quiet "$@" >"$TMP/out" 2>"$TMP/time" || status=$?
-  local wall rss
-  wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$TMP/time" | awk -F: '{ if (NF == 3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
-  rss=$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$TMP/time")
-  rows+=("| $cmd | $model | $tris | $wall | $rss | $status |")
-  printf '%-8s %-28s %8s tris  %6s s  %6s MB  exit %s\n' "$cmd" "$model" "$tris" "$wall" "$rss" "$status" >&2
+  timed "$TMP/out" "$TMP/time" "$BIN" --quiet "$@"
+  rows+=("| $cmd | $model | $tris | $WALL | $RSS | $STATUS |")
+  printf '%-8s %-28s %8s tris  %6s s  %6s MB  exit %s\n' "$cmd" "$model" "$tris" "$WALL" "$RSS" "$STATUS" >&2
 }
 
 # Generated examples: time to generate, then to validate.

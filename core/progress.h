@@ -24,4 +24,9 @@ class Progress {
   std::string stage_;
 };
 
+/// Seconds elapsed since `start` (for the timings of reports).
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace polyhex

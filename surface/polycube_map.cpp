@@ -3,14 +3,9 @@
 #include <chrono>
 
 #include "core/error.h"
+#include "core/progress.h"
 
 namespace polyhex {
-namespace {
-double since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
-
 PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOptions& opt) {
   PolycubeMap out;
   auto t = std::chrono::steady_clock::now();
@@ -18,13 +13,13 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   seed_opt.corner_budget = opt.corner_budget;
   seed_opt.align = opt.align;
   out.seed = seed_polycube(surface, genus, seed_opt);
-  out.seconds_domain = since(t);
+  out.seconds_domain = seconds_since(t);
 
   t = std::chrono::steady_clock::now();
   const Frame& frame = out.seed.frame;
   const TriMesh local{frame.to_local(surface.V), surface.F};
   out.layout = trace_layout(local, out.seed.domain);
-  out.seconds_layout = since(t);
+  out.seconds_layout = seconds_since(t);
 
   t = std::chrono::steady_clock::now();
   const PatchMapResult maps = map_patches(out.layout, out.seed.domain);
@@ -40,7 +35,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   out.surface.V.topRows(surface.V.rows()) = surface.V;  // the input vertices exactly as given
   out.flipped = flipped_triangles(out.layout, out.seed.domain, maps.U);
   out.distortion = map_distortion(out.surface, out.U);
-  out.seconds_map = since(t);
+  out.seconds_map = seconds_since(t);
   out.degenerate = degenerate_images(out.surface.F, out.U);
   if (out.flipped) throw MeshingError("polycube map: " + std::to_string(out.flipped) + " flipped triangles");
   if (out.degenerate)

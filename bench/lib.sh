@@ -1,0 +1,10 @@
+# Shared by the benchmark scripts: run a command under GNU time -v and read its wall time and
+# peak memory.  Usage: timed OUTFILE ERRFILE command...; then $WALL (s), $RSS (MB), $STATUS.
+timed() {
+  local out=$1 err=$2
+  shift 2
+  STATUS=0
+  /usr/bin/time -v "$@" >"$out" 2>"$err" || STATUS=$?
+  WALL=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$err" | awk -F: '{ if (NF == 3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
+  RSS=$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$err")
+}
