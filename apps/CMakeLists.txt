@@ -5,6 +5,8 @@ add_executable(polyhex
   cmd_convert.cpp
   cmd_example.cpp
   cmd_polycube.cpp
+  cmd_volmap.cpp
+  cmd_hex.cpp
   report.cpp)
 target_link_libraries(polyhex PRIVATE polyhex::hexmesh polyhex::examples CLI11::CLI11 nlohmann_json::nlohmann_json)
 polyhex_warnings(polyhex)

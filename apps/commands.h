@@ -21,5 +21,7 @@ Command add_quality(CLI::App& app, const GlobalOptions& g);
 Command add_convert(CLI::App& app, const GlobalOptions& g);
 Command add_example(CLI::App& app, const GlobalOptions& g);
 Command add_polycube(CLI::App& app, const GlobalOptions& g);
+Command add_volmap(CLI::App& app, const GlobalOptions& g);
+Command add_hex(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace polyhex::app

@@ -77,18 +77,37 @@ std::vector<std::pair<int, int>> self_intersecting_pairs(const TriMesh& mesh, co
   return pairs;
 }
 
-Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMesh& surface) {
+struct SurfaceProjector::Impl {
   using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
   std::vector<Triangle> triangles;
-  triangles.reserve(surface.F.rows());
+  Tree tree;
+};
+
+SurfaceProjector::SurfaceProjector(const TriMesh& surface) : impl_(std::make_unique<Impl>()) {
+  impl_->triangles.reserve(surface.F.rows());
   for (Eigen::Index f = 0; f < surface.F.rows(); ++f)
-    triangles.emplace_back(point(surface.V, surface.F(f, 0)), point(surface.V, surface.F(f, 1)), point(surface.V, surface.F(f, 2)));
-  Tree tree(triangles.begin(), triangles.end());
-  tree.accelerate_distance_queries();
+    impl_->triangles.emplace_back(point(surface.V, surface.F(f, 0)), point(surface.V, surface.F(f, 1)),
+                                  point(surface.V, surface.F(f, 2)));
+  impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
+  impl_->tree.build();
+  impl_->tree.accelerate_distance_queries();
+}
+
+SurfaceProjector::~SurfaceProjector() = default;
+
+Eigen::Vector3d SurfaceProjector::closest(const Eigen::Vector3d& p) const {
+  const Point c = impl_->tree.closest_point(Point(p.x(), p.y(), p.z()));
+  return {c.x(), c.y(), c.z()};
+}
+
+Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMesh& surface) {
+  const SurfaceProjector projector(surface);
   Eigen::VectorXd d(points.rows());
-  for (Eigen::Index i = 0; i < points.rows(); ++i)
-    d[i] = std::sqrt(CGAL::to_double(tree.squared_distance(Point(points(i, 0), points(i, 1), points(i, 2)))));
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d p = points.row(i).transpose();
+    d[i] = (projector.closest(p) - p).norm();
+  }
   return d;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 // Exact geometric predicates on triangles (CGAL's filtered exact predicates inside the .cpp).
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -26,5 +27,17 @@ double hausdorff_distance(const TriMesh& a, const TriMesh& b);
 
 /// Distance from each point to the closest point of the surface (AABB tree).
 Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMesh& surface);
+
+/// Closest points on a triangle surface; owns its AABB tree, built once for many queries.
+class SurfaceProjector {
+ public:
+  explicit SurfaceProjector(const TriMesh& surface);
+  ~SurfaceProjector();
+  Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace polyhex

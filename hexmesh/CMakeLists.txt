@@ -1,7 +1,9 @@
 add_library(polyhex_hexmesh
   hex_quality.cpp
   tet_locator.cpp
-  hex_extraction.cpp)
+  hex_extraction.cpp
+  hex_optimization.cpp
+  hex_pipeline.cpp)
 add_library(polyhex::hexmesh ALIAS polyhex_hexmesh)
 target_link_libraries(polyhex_hexmesh PUBLIC polyhex::volume)
 polyhex_warnings(polyhex_hexmesh)

@@ -25,15 +25,15 @@ polyhex_test(io_tests
           io/real_meshes_test.cpp
   LIBS polyhex::io VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
 polyhex_test(hexmesh_tests
-  SOURCES hexmesh/hex_quality_test.cpp hexmesh/hex_extraction_test.cpp
-  LIBS polyhex::hexmesh VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)
+  SOURCES hexmesh/hex_quality_test.cpp hexmesh/hex_extraction_test.cpp hexmesh/hex_pipeline_test.cpp
+  LIBS polyhex::hexmesh polyhex::examples VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)
 polyhex_test(surface_tests
   SOURCES surface/level_set_test.cpp surface/polycube_domain_test.cpp surface/polycube_seed_test.cpp surface/polycube_map_test.cpp
   LIBS polyhex::surface polyhex::examples polyhex::io)
 polyhex_test(volume_tests
-  SOURCES volume/tetrahedralize_test.cpp volume/tet_laplacian_test.cpp volume/harmonic_map_test.cpp volume/presplit_test.cpp volume/lbfgs_test.cpp volume/untangle_test.cpp
+  SOURCES volume/tetrahedralize_test.cpp volume/tet_laplacian_test.cpp volume/harmonic_map_test.cpp volume/presplit_test.cpp volume/lbfgs_test.cpp volume/untangle_test.cpp volume/volume_map_test.cpp
   LIBS polyhex::volume polyhex::examples)
 polyhex_test(apps_tests
-  SOURCES apps/cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/volmap_cli_test.cpp
   LIBS polyhex::io)
 add_dependencies(apps_tests polyhex)

@@ -4,7 +4,8 @@ add_library(polyhex_volume
   harmonic_map.cpp
   presplit.cpp
   lbfgs.cpp
-  untangle.cpp)
+  untangle.cpp
+  volume_map.cpp)
 add_library(polyhex::volume ALIAS polyhex_volume)
 target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen)
 polyhex_warnings(polyhex_volume)

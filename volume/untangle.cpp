@@ -1,5 +1,9 @@
 #include "untangle.h"
 
+#include <chrono>
+
+#include "core/progress.h"
+
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
@@ -154,8 +158,9 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
   // First trial step: a tenth of a typical edge of the image.
   lbfgs.first_step = 0.1 * bounding_box_diagonal(image) / std::cbrt(std::max<double>(1, static_cast<double>(mesh.T.rows())));
 
+  const auto start = std::chrono::steady_clock::now();
   if (!free_vertices.empty()) {
-    for (int outer = 0; outer < opt.max_outer; ++outer) {
+    for (int outer = 0; outer < opt.max_outer && seconds_since(start) < opt.max_seconds; ++outer) {
       const Objective objective = [&](const Eigen::VectorXd& y, Eigen::VectorXd& grad) {
         scatter(y);
         const double E = energy(mesh, ref, X, eps, opt.lambda, &G, nullptr);

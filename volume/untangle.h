@@ -27,6 +27,7 @@ struct UntangleOptions {
   double inner_tolerance = 1e-9;   ///< L-BFGS stops when a step lowers E by less (relative), or
                                    ///< when max |gradient| fell by this factor
   int lbfgs_memory = 10;        ///< L-BFGS correction pairs
+  double max_seconds = 60;      ///< stop after the outer iteration that passes this (no hang on big meshes)
 };
 
 struct UntangleResult {

@@ -1,0 +1,105 @@
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/progress.h"
+#include "hexmesh/hex_pipeline.h"
+#include "io/atomic_file.h"
+#include "io/mesh_io.h"
+#include "polyhex/version.h"
+#include "report.h"
+
+namespace polyhex::app {
+
+namespace {
+
+void write_keep(const std::string& dir, const HexPipelineResult& r) {
+  const PolycubeMap& m = r.surface;
+  const auto& d = m.seed.domain;
+  Field facet{"facet", Eigen::VectorXd::LinSpaced(d.Q.rows(), 0, static_cast<double>(d.Q.rows() - 1)), true};
+  Field axis{"axis", d.axis.cast<double>(), true};
+  write_vtp(dir + "/domain.vtp", m.domain_V, d.Q, {}, {facet, axis});
+  write_vtp(dir + "/surface_map.vtp", m.surface.V, m.surface.F, {{"polycube", m.U, false}},
+            {{"patch", m.layout.face_patch.cast<double>(), true},
+             {"angle_distortion", m.distortion.per_triangle_angle, false},
+             {"area_distortion", m.distortion.per_triangle_area, false}});
+  VolumeMesh tets = volume_mesh(r.volume.tets);
+  tets.point_data.push_back({"polycube", r.volume.image, false});
+  tets.cell_data.push_back({"region", r.volume.region.cast<double>(), true});
+  write_volume_mesh(dir + "/tets.vtu", tets);
+}
+
+}  // namespace
+
+Command add_hex(CLI::App& app, const GlobalOptions& g) {
+  auto* sub = app.add_subcommand("hex", "the whole pipeline: polycube map, tetrahedralization, volumetric map, hex mesh");
+  struct Args {
+    std::string path, out, keep, report, quads;
+    int corners = 60, cells = 20000;
+    double size = -1;
+    bool no_align = false;
+  };
+  auto args = std::make_shared<Args>();
+  sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
+  sub->add_option("-o,--output", args->out, "hex mesh (.vtu .vtk .mesh .msh .inp)")->required();
+  sub->add_option("--corners", args->corners, "corner budget of the polycube")->capture_default_str()->check(CLI::Range(8, 100000));
+  auto* cells = sub->add_option("--cells", args->cells, "about this many hexes")->capture_default_str()->check(CLI::Range(1, 50000000));
+  sub->add_option("--size", args->size, "hex edge length, in input units")->excludes(cells)->check(CLI::PositiveNumber);
+  sub->add_option("--keep", args->keep, "also write domain.vtp, surface_map.vtp, tets.vtu and report.json here");
+  sub->add_option("--report", args->report, "write the report (JSON) here");
+  sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
+  sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
+  return {sub, [args, &g] {
+            Progress progress(g.quiet);
+            check_output_path(args->out);
+            if (!args->keep.empty()) check_output_directory(args->keep);
+            const ValidatedInput in = read_validated(args->path, progress);
+            progress.stage("pipeline");
+            HexPipelineOptions opt;
+            opt.corner_budget = args->corners;
+            opt.cells = args->cells;
+            opt.size = args->size;
+            opt.align = !args->no_align;
+            const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
+            progress.stage("write");
+            VolumeMesh hex = volume_mesh(r.hexes.hex);
+            hex.cell_data.push_back({"scaled_jacobian", r.scaled_jacobian, false});
+            write_volume_mesh(args->out, hex);
+            if (!args->quads.empty()) write_vtp(args->quads, r.hexes.hex.V, hex_boundary(r.hexes.hex.H));
+            const auto& d = r.surface.seed.domain;
+            nlohmann::json report = {
+                {"polyhex_version", kVersion},
+                {"input", {{"path", args->path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
+                           {"genus", in.report.genus[0]}}},
+                {"polycube", {{"corner_budget", args->corners}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"genus", d.genus}}},
+                {"surface_map",
+                 {{"initial", {{"angle_distortion", r.surface.distortion.angle}, {"area_distortion", r.surface.distortion.area}}},
+                  {"final", {{"angle_distortion", r.surface.distortion.angle}, {"area_distortion", r.surface.distortion.area}}},
+                  {"flipped_triangles", r.surface.flipped}, {"iterations", 0}, {"optimized", false}}},
+                {"volume_map",
+                 {{"tets", r.volume.tets.T.rows()}, {"inverted_tets", r.volume.inverted_after},
+                  {"inverted_before_untangling", r.volume.inverted_before},
+                  {"inverted_after_quantization", r.inverted_after_quantization}}},
+                {"hex",
+                 {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
+                  {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
+                  {"hausdorff_relative", r.hausdorff_relative}, {"padding", false}, {"optimized", false}}},
+                {"timings_s",
+                 {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout},
+                  {"map_optimization", r.surface.seconds_map},
+                  {"tetrahedralize", r.volume.seconds_tetrahedralize},
+                  {"volume_map", r.volume.seconds_factorize_and_solve + r.volume.seconds_untangle},
+                  {"hex_extraction", r.seconds_quantize + r.seconds_extract},
+                  {"total", progress.total_seconds()}}},
+                {"peak_rss_mb", peak_rss_mb()}};
+            if (!args->report.empty()) write_json(args->report, report);
+            if (!args->keep.empty()) {
+              ensure_directory(args->keep);
+              write_keep(args->keep, r);
+              write_json(args->keep + "/report.json", report);
+            }
+            progress.done();
+            return 0;
+          }};
+}
+
+}  // namespace polyhex::app

@@ -1,0 +1,105 @@
+#include "hex_pipeline.h"
+
+#include <chrono>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/exact_geometry.h"
+#include "volume/harmonic_map.h"
+#include "volume/tet_laplacian.h"
+#include "volume/untangle.h"
+
+namespace polyhex {
+HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt) {
+  HexPipelineResult r;
+  PolycubeMapOptions map_opt;
+  map_opt.corner_budget = opt.corner_budget;
+  map_opt.align = opt.align;
+  r.surface = polycube_map(surface, genus, map_opt);
+  r.volume = map_volume(r.surface.surface, r.surface.U);
+
+  auto t = std::chrono::steady_clock::now();
+  const auto& domain = r.surface.seed.domain;
+  const double h = opt.size > 0 ? opt.size : cell_size_for(quad_volume(r.surface.domain_V, domain.Q), opt.cells);
+  r.quantization = quantize(r.surface.domain_V, h);
+  const Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V).array().round().matrix();
+  r.quantized_image = r.quantization.apply(r.volume.image);
+  r.inverted_after_quantization = count_inverted(r.volume.tets, r.quantized_image);
+  if (r.inverted_after_quantization > 0) {
+    std::vector<char> fixed(r.volume.tets.V.rows(), 0);
+    for (int v : boundary_vertices(r.volume.tets)) fixed[v] = 1;
+    const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed);
+    if (u.inverted_after > 0)
+      throw MeshingError("hex extraction: " + std::to_string(u.inverted_after) +
+                         " image tets stay inverted after quantizing the polycube");
+    r.quantized_image = u.image;
+  }
+  r.seconds_quantize = seconds_since(t);
+
+  t = std::chrono::steady_clock::now();
+  r.hexes = extract_hexes(corners, domain.Q, domain.axis, r.volume.tets, r.quantized_image);
+  r.min_scaled_jacobian_extracted = scaled_jacobians(r.hexes.hex).minCoeff();
+  // Feature vertices: on the grid's boundary where quads of different normals meet (polycube
+  // edges and corners). They stay where the map put them; other boundary vertices slide.
+  const Eigen::MatrixX4i B0 = hex_boundary(r.hexes.grid.H);
+  std::vector<int> normal_of(r.hexes.grid.V.rows(), -1);
+  std::vector<char> feature(r.hexes.grid.V.rows(), 0), on_grid_boundary(r.hexes.grid.V.rows(), 0);
+  for (Eigen::Index q = 0; q < B0.rows(); ++q) {
+    const Eigen::Vector3d a = r.hexes.grid.V.row(B0(q, 0)), b = r.hexes.grid.V.row(B0(q, 1)), d = r.hexes.grid.V.row(B0(q, 3));
+    const Eigen::Vector3d n = (b - a).cross(d - a);
+    int label = 0;
+    n.cwiseAbs().maxCoeff(&label);
+    label = 2 * label + (n[label] > 0 ? 0 : 1);
+    for (int k = 0; k < 4; ++k) {
+      const int v = B0(q, k);
+      on_grid_boundary[v] = 1;
+      if (normal_of[v] >= 0 && normal_of[v] != label) feature[v] = 1;
+      normal_of[v] = label;
+    }
+  }
+  std::vector<VertexRole> roles(r.hexes.hex.V.rows(), VertexRole::Free);
+  const Eigen::Index grid_vertices = r.hexes.grid.V.rows();
+  if (opt.padding) {
+    Padding p = pad(r.hexes.hex);
+    r.hexes.hex = std::move(p.mesh);
+    // The padding hexes come last, inner face (the grid's boundary) first, outer copies second.
+    roles.assign(r.hexes.hex.V.rows(), VertexRole::Free);
+    for (Eigen::Index h = r.hexes.hex.H.rows() - B0.rows(); h < r.hexes.hex.H.rows(); ++h)
+      for (int k = 0; k < 4; ++k) {
+        const int inner = r.hexes.hex.H(h, k), outer = r.hexes.hex.H(h, k + 4);
+        roles[outer] = feature[inner] ? VertexRole::Fixed : VertexRole::OnSurface;
+      }
+  } else {
+    for (Eigen::Index v = 0; v < grid_vertices; ++v)
+      if (on_grid_boundary[v]) roles[v] = feature[v] ? VertexRole::Fixed : VertexRole::OnSurface;
+  }
+  const SurfaceProjector projector(surface);
+  if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
+  r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
+  r.quality = quality_report(r.scaled_jacobian);
+  const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);
+  TriMesh boundary;
+  boundary.V = r.hexes.hex.V;
+  boundary.F.resize(2 * B.rows(), 3);
+  for (Eigen::Index q = 0; q < B.rows(); ++q) {
+    boundary.F.row(2 * q) << B(q, 0), B(q, 1), B(q, 2);
+    boundary.F.row(2 * q + 1) << B(q, 0), B(q, 2), B(q, 3);
+  }
+  // Only the boundary vertices, so interior grid vertices do not count as boundary samples.
+  std::vector<char> used(boundary.V.rows(), 0);
+  for (Eigen::Index i = 0; i < B.size(); ++i) used[B.data()[i]] = 1;
+  std::vector<int> remap(boundary.V.rows(), -1);
+  TriMesh compact;
+  int n = 0;
+  for (Eigen::Index v = 0; v < boundary.V.rows(); ++v)
+    if (used[v]) remap[v] = n++;
+  compact.V.resize(n, 3);
+  for (Eigen::Index v = 0; v < boundary.V.rows(); ++v)
+    if (used[v]) compact.V.row(remap[v]) = boundary.V.row(v);
+  compact.F = boundary.F.unaryExpr([&](int v) { return remap[v]; });
+  r.hausdorff_relative = hausdorff_distance(compact, surface) / bounding_box_diagonal(surface.V);
+  r.seconds_extract = seconds_since(t);
+  return r;
+}
+
+}  // namespace polyhex

@@ -1,0 +1,39 @@
+#pragma once
+// The whole pipeline: surface -> polycube map -> volumetric map -> hex mesh.
+#include "hexmesh/hex_extraction.h"
+#include "hexmesh/hex_optimization.h"
+#include "hexmesh/hex_quality.h"
+#include "surface/polycube_map.h"
+#include "volume/volume_map.h"
+
+namespace polyhex {
+
+struct HexPipelineOptions {
+  int corner_budget = 60;  ///< --corners
+  int cells = 20000;       ///< --cells: about this many hexes (ignored when size > 0)
+  double size = -1;        ///< --size: hex edge length in input units
+  bool align = true;
+  bool padding = true;     ///< --no-padding skips the boundary layer
+  int smoothing_sweeps = 30;
+};
+
+struct HexPipelineResult {
+  PolycubeMap surface;            ///< surface stage
+  VolumeMap volume;               ///< tets of the solid and their images on the polycube
+  Quantization quantization;
+  Eigen::MatrixX3d quantized_image;  ///< #volume.tets.V images in quantized (integer grid) units
+  int inverted_after_quantization = 0;  ///< image tets inverted by the quantization, before untangling them
+  HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)
+  double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
+  int smoothing_moves = 0;
+  Eigen::VectorXd scaled_jacobian;   ///< per hex
+  QualityReport quality;
+  double hausdorff_relative = 0;     ///< hex boundary vs input surface, over the input's bounding-box diagonal
+  double seconds_quantize = 0, seconds_extract = 0;
+};
+
+/// @param surface  validated, outward, one component; `genus` its genus
+/// @throws MeshingError from any stage
+HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt = {});
+
+}  // namespace polyhex

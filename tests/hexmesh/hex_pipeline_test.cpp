@@ -1,0 +1,72 @@
+#include "hexmesh/hex_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "core/exact_geometry.h"
+#include "examples/example_solids.h"
+#include "io/surface_io.h"
+#include "support/test_support.h"
+
+namespace polyhex {
+namespace {
+
+double hex_volume(const HexMesh& h) {
+  double v = 0;
+  const Eigen::MatrixX4i B = hex_boundary(h.H);
+  for (Eigen::Index q = 0; q < B.rows(); ++q)
+    for (int k : {1, 2}) {
+      const Eigen::Vector3d a = h.V.row(B(q, 0)), b = h.V.row(B(q, k)), c = h.V.row(B(q, k + 1));
+      v += a.dot(b.cross(c)) / 6.0;
+    }
+  return v;
+}
+
+// Boundary vertices of the hex mesh lie on the input surface.
+double max_boundary_distance(const HexMesh& h, const TriMesh& s) {
+  const Eigen::MatrixX4i B = hex_boundary(h.H);
+  Eigen::MatrixX3d P(B.size(), 3);
+  for (Eigen::Index i = 0; i < B.size(); ++i) P.row(i) = h.V.row(B.data()[i]);
+  return distances_to_surface(P, s).maxCoeff();
+}
+
+void summary(const std::string& name, const TriMesh& s, const HexPipelineResult& r) {
+  std::cout << name << ": " << r.quality.cells << " hexes, min SJ " << r.min_scaled_jacobian_extracted << " extracted, "
+            << r.quality.min << " final, mean SJ " << r.quality.mean
+            << ", inverted " << r.quality.inverted << ", hausdorff " << r.hausdorff_relative << ", volume ratio "
+            << hex_volume(r.hexes.hex) / signed_volume(s) << ", tets " << r.volume.tets.T.rows() << " (inverted "
+            << r.volume.inverted_before << " -> " << r.volume.inverted_after << ", after quantization "
+            << r.inverted_after_quantization << ")\n";
+}
+
+TEST(HexPipeline, BoxGivesAPerfectGrid) {
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 1));
+  HexPipelineOptions opt;
+  opt.corner_budget = 8;
+  opt.size = 0.25;
+  opt.padding = false;
+  const HexPipelineResult r = hex_pipeline(box, 0, opt);
+  summary("box", box, r);
+  EXPECT_EQ(r.quality.cells, 8 * 4 * 4);
+  EXPECT_NEAR(r.quality.min, 1.0, 1e-6);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, box), 1e-9);
+}
+
+TEST(HexPipeline, SphereAndExamples) {
+  const TriMesh sphere = test::sphere_surface(4);
+  HexPipelineOptions opt;
+  opt.corner_budget = 8;
+  opt.cells = 4000;
+  const HexPipelineResult r = hex_pipeline(sphere, 0, opt);
+  summary("sphere", sphere, r);
+  EXPECT_EQ(r.volume.inverted_after, 0);
+  EXPECT_GT(r.quality.cells, 2000);
+  EXPECT_EQ(r.quality.inverted, 0) << "padding and guarded smoothing leave no inverted hex";
+  EXPECT_GT(r.quality.mean, 0.75);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
+}
+
+}  // namespace
+}  // namespace polyhex

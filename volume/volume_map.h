@@ -1,0 +1,66 @@
+#pragma once
+// The volume stage end to end: the solid bounded by one closed surface (or by nested ones) is
+// tetrahedralized with its surfaces kept, refined so that no tet is decided by the boundary alone,
+// mapped harmonically with the surface images as Dirichlet values, and untangled to a map without
+// inverted tets.
+#include <vector>
+
+#include "core/mesh.h"
+#include "volume/untangle.h"
+
+namespace polyhex {
+
+struct VolumeMapOptions {
+  /// TetGen volume bound; negative: automatic, the volume l^3 / (6 sqrt 2) of the regular tet whose
+  /// edge l is the mean edge length of the surface triangles (of all surfaces together), so that
+  /// interior tets are about as large as the surface triangles (TetGen does not refine the kept
+  /// surface, see tetrahedralize()).
+  double max_volume = -1;
+  UntangleOptions untangle;  ///< from volume/untangle.h
+};
+
+struct VolumeMap {
+  TetMesh tets;               ///< the solid; the first #surface.V vertices are the surface's, unmoved
+  Eigen::MatrixX3d image;     ///< #tets.V images (boundary = the given boundary images)
+  Eigen::VectorXi region;     ///< #tets.T region label (0 = outermost layer) — all 0 for one surface
+  int inverted_before = 0, inverted_after = 0;  ///< image tets with volume <= 0 before/after untangling
+  int split_edges = 0, split_tets = 0;
+  double seconds_tetrahedralize = 0, seconds_factorize_and_solve = 0, seconds_untangle = 0;
+  /// Parts of the above and the rest of the map, for the speed budget of the issue (the map without
+  /// TetGen within 3 factorizations): the factorization alone (included in
+  /// seconds_factorize_and_solve, which also counts assembling the Laplacian and solving), and the
+  /// presplit.
+  double seconds_factorize = 0, seconds_presplit = 0;
+};
+
+/// One closed outward surface with the images of its vertices (on the target): tetrahedralize (surface kept),
+/// presplit, harmonic map with the surface images as Dirichlet values (one factorization), untangle.
+/// Vertices of `surface` that no triangle uses are not constrained.
+/// @param surface         closed, manifold, outward, without self-intersection (validated_surface())
+/// @param boundary_image  #surface.V x 3 images, a surface without self-intersection (e.g. on a polycube)
+/// @throws InvalidInput on sizes that do not match; MeshingError if TetGen fails or untangling
+///         leaves inverted tets; SolverError if the factorization fails.
+VolumeMap map_volume(const TriMesh& surface, const Eigen::MatrixX3d& boundary_image, const VolumeMapOptions& opt = {});
+
+/// Nested surfaces: surfaces[0] outermost, the others strictly inside it (nested or side by side), each with its
+/// boundary images. The inner surfaces are internal facets of one tetrahedralization; the first
+/// sum #surfaces[i].V vertices of `tets` are the surfaces' vertices, surface after surface, unmoved.
+/// Region labels: the region of a tet is the index i of the innermost surface that contains it, so 0 is
+/// the layer between surfaces[0] and the surfaces directly inside it, and i > 0 the solid inside
+/// surfaces[i] minus the surfaces inside that one. Each region is presplit on its own (its boundary
+/// being the surfaces that bound it), then one harmonic map with all surfaces as constraints and
+/// one untangling. The boundary images must nest as the surfaces do (not checked here; see volmap).
+/// @throws InvalidInput when sizes do not match, a surface lies outside surfaces[0] or two surfaces
+///         intersect (exact test); MeshingError, SolverError as map_volume().
+VolumeMap map_nested_volume(const std::vector<TriMesh>& surfaces, const std::vector<Eigen::MatrixX3d>& boundary_images,
+                            const VolumeMapOptions& opt = {});
+
+/// Containment tree of closed outward surfaces that do not intersect: parent[i] is the innermost
+/// other surface containing surfaces[i] (decided at one of its vertices), -1 for none.
+std::vector<int> nesting_parents(const std::vector<TriMesh>& surfaces);
+
+/// Generalized winding number of the closed surface around point p (1 inside an outward surface,
+/// 0 outside), from the solid angles of its triangles.
+double winding_number(const TriMesh& surface, const Eigen::Vector3d& p);
+
+}  // namespace polyhex
