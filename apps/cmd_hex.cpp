@@ -36,7 +36,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     std::string path, out, keep, report, quads;
     int corners = 60, cells = 20000;
     double size = -1;
-    bool no_align = false;
+    bool no_align = false, no_padding = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -48,6 +48,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--report", args->report, "write the report (JSON) here");
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
+  sub->add_flag("--no-padding", args->no_padding, "no padding layer along the boundary");
   return {sub, [args, &g] {
             Progress progress(g.quiet);
             check_output_path(args->out);
@@ -59,6 +60,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.cells = args->cells;
             opt.size = args->size;
             opt.align = !args->no_align;
+            opt.padding = !args->no_padding;
             const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             VolumeMesh hex = volume_mesh(r.hexes.hex);
@@ -82,7 +84,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 {"hex",
                  {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
-                  {"hausdorff_relative", r.hausdorff_relative}, {"padding", false}, {"optimized", false}}},
+                  {"hausdorff_relative", r.hausdorff_relative}, {"padding", opt.padding},
+                  {"min_scaled_jacobian_extracted", r.min_scaled_jacobian_extracted},
+                  {"smoothing_moves", r.smoothing_moves}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout},
                   {"map_optimization", r.surface.seconds_map},

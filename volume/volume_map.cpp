@@ -251,7 +251,10 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
 }
 
 double automatic_max_volume(const TriMesh& all_surfaces) {
-  const double l = mean_edge_length(all_surfaces);
+  // Regular tets of three surface edge lengths: TetGen's radius-edge bound grades them from the
+  // surface size, and the interior needs no more for the map (a surface-sized bound tripled the
+  // tets and the untangling time: spot 117K tets and 60 s).
+  const double l = 3 * mean_edge_length(all_surfaces);
   return l * l * l / (6.0 * std::sqrt(2.0));
 }
 

@@ -12,9 +12,9 @@ namespace polyhex {
 
 struct VolumeMapOptions {
   /// TetGen volume bound; negative: automatic, the volume l^3 / (6 sqrt 2) of the regular tet whose
-  /// edge l is the mean edge length of the surface triangles (of all surfaces together), so that
-  /// interior tets are about as large as the surface triangles (TetGen does not refine the kept
-  /// surface, see tetrahedralize()).
+  /// edge l is three times the mean edge length of the surface triangles (of all surfaces
+  /// together); TetGen's radius-edge bound grades the tets up from the surface (it does not refine
+  /// the kept surface, see tetrahedralize()).
   double max_volume = -1;
   UntangleOptions untangle;  ///< from volume/untangle.h
 };

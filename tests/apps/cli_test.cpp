@@ -187,3 +187,33 @@ TEST(CliPolycube, BudgetTooSmallForTheGenusExits3WithTheSmallestThatWorks) {
 
 }  // namespace
 }  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
+  const std::string dir = test::scratch_dir();
+  write_surface(dir + "/sphere.off", test::sphere_surface(3));
+  const auto r = run_polyhex("--quiet hex " + dir + "/sphere.off -o " + dir + "/sphere.vtk --corners 8 --cells 2000 --report " +
+                             dir + "/report.json --keep " + dir + "/keep");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const VolumeMesh m = read_volume_mesh(dir + "/sphere.vtk");
+  EXPECT_EQ(m.T.rows(), 0);
+  EXPECT_GT(m.H.rows(), 1000);
+  const auto j = nlohmann::json::parse(test::read_file(dir + "/report.json"));
+  EXPECT_EQ(j["hex"]["cells"], m.H.rows());
+  EXPECT_EQ(j["volume_map"]["inverted_tets"], 0);
+  for (const char* key : {"min_scaled_jacobian", "mean_scaled_jacobian", "inverted", "hausdorff_relative"})
+    EXPECT_TRUE(j["hex"].contains(key)) << key;
+  for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
+  const VolumeMesh tets = read_volume_mesh(dir + "/keep/tets.vtu");
+  ASSERT_FALSE(tets.point_data.empty());
+  EXPECT_EQ(tets.point_data[0].name, "polycube");
+  // The quality command agrees with the report.
+  const auto q = run_polyhex("--quiet quality --json " + dir + "/sphere.vtk");
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_NEAR(nlohmann::json::parse(q.out)["mean_scaled_jacobian"].get<double>(), j["hex"]["mean_scaled_jacobian"].get<double>(), 1e-9);
+}
+
+}  // namespace
+}  // namespace polyhex
