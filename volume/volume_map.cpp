@@ -211,7 +211,13 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
       free_vertices.push_back(static_cast<int>(v));
     }
   if (!free_vertices.empty()) {
-    const Eigen::SparseMatrix<double> K = tet_laplacian(map.tets);
+    // A flat tet here is TetGen's or the presplit's (a sliver at a sharp feature), not the user's.
+    Eigen::SparseMatrix<double> K;
+    try {
+      K = tet_laplacian(map.tets);
+    } catch (const InvalidInput& e) {
+      throw MeshingError(std::string("volume map: the tetrahedralization has a flat tet (") + e.what() + ")");
+    }
     const Eigen::Index m = static_cast<Eigen::Index>(free_vertices.size());
     std::vector<Eigen::Triplet<double>> block;
     block.reserve(static_cast<size_t>(K.nonZeros()));
