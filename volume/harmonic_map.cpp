@@ -1,5 +1,9 @@
 #include "harmonic_map.h"
 
+#include <chrono>
+
+#include "core/progress.h"
+
 #include <string>
 #include <vector>
 
@@ -41,7 +45,8 @@ void check_connected_to_fixed(const TetMesh& mesh, const std::vector<char>& is_f
 
 }  // namespace
 
-Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values) {
+Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,
+                              double* factorize_seconds) {
   const Eigen::Index n = mesh.V.rows();
   if (fixed.size() == 0) throw InvalidInput("harmonic map: no fixed vertex");
   if (values.rows() != fixed.size())
@@ -90,7 +95,9 @@ Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed,
   }
   Eigen::SparseMatrix<double> Kff(m, m);
   Kff.setFromTriplets(block.begin(), block.end());
+  const auto start = std::chrono::steady_clock::now();
   const CholeskySolver solver(Kff);
+  if (factorize_seconds) *factorize_seconds = seconds_since(start);
   const Eigen::MatrixXd X = solver.solve(rhs);
   for (Eigen::Index i = 0; i < m; ++i) image.row(free_vertices[static_cast<size_t>(i)]) = X.row(i);
   return image;

@@ -16,7 +16,9 @@ namespace polyhex {
 ///         row count other than #b, or if `mesh` fails tet_laplacian()'s checks;
 ///         SolverError if a vertex is not connected through tet edges to any fixed vertex (the
 ///         map is not determined there) or the factorization fails
-Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values);
+/// @param factorize_seconds  if given, receives the time of the factorization alone (for reports)
+Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,
+                              double* factorize_seconds = nullptr);
 
 /// Signed volumes of the tets of `mesh` with the vertices moved to `image`.
 /// @param image  #V x 3 positions

@@ -190,7 +190,7 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   map.split_tets = split.split_tets;
   map.seconds_presplit = seconds_since(t0);
 
-  // Harmonic map, written out rather than through harmonic_map() to time the factorization alone.
+  // Harmonic map with the surfaces' images fixed (and vertices in no tet, which keep their place).
   t0 = Clock::now();
   const Eigen::Index n = map.tets.V.rows();
   std::vector<char> is_fixed(static_cast<size_t>(n), 0), used(static_cast<size_t>(n), 0);
@@ -198,48 +198,23 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
     for (int k = 0; k < 3; ++k) is_fixed[static_cast<size_t>(all_surfaces.F(f, k))] = 1;
   for (Eigen::Index t = 0; t < map.tets.T.rows(); ++t)
     for (int k = 0; k < 4; ++k) used[static_cast<size_t>(map.tets.T(t, k))] = 1;
-  map.image = map.tets.V;  // vertices in no tet keep their position, fixed
+  std::vector<int> fixed;
   for (Eigen::Index v = 0; v < n; ++v) {
     if (!used[static_cast<size_t>(v)]) is_fixed[static_cast<size_t>(v)] = 1;
-    if (v < all_images.rows() && is_fixed[static_cast<size_t>(v)] && used[static_cast<size_t>(v)])
-      map.image.row(v) = all_images.row(v);
+    if (is_fixed[static_cast<size_t>(v)]) fixed.push_back(static_cast<int>(v));
   }
-  std::vector<int> free_index(static_cast<size_t>(n), -1), free_vertices;
-  for (Eigen::Index v = 0; v < n; ++v)
-    if (!is_fixed[static_cast<size_t>(v)]) {
-      free_index[static_cast<size_t>(v)] = static_cast<int>(free_vertices.size());
-      free_vertices.push_back(static_cast<int>(v));
-    }
-  if (!free_vertices.empty()) {
+  Eigen::MatrixX3d values(static_cast<Eigen::Index>(fixed.size()), 3);
+  for (size_t i = 0; i < fixed.size(); ++i) {
+    const int v = fixed[i];
+    if (v < all_images.rows() && used[static_cast<size_t>(v)]) values.row(static_cast<Eigen::Index>(i)) = all_images.row(v);
+    else values.row(static_cast<Eigen::Index>(i)) = map.tets.V.row(v);
+  }
+  try {
+    map.image = harmonic_map(map.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())),
+                             values, &map.seconds_factorize);
+  } catch (const InvalidInput& e) {
     // A flat tet here is TetGen's or the presplit's (a sliver at a sharp feature), not the user's.
-    Eigen::SparseMatrix<double> K;
-    try {
-      K = tet_laplacian(map.tets);
-    } catch (const InvalidInput& e) {
-      throw MeshingError(std::string("volume map: the tetrahedralization has a flat tet (") + e.what() + ")");
-    }
-    const Eigen::Index m = static_cast<Eigen::Index>(free_vertices.size());
-    std::vector<Eigen::Triplet<double>> block;
-    block.reserve(static_cast<size_t>(K.nonZeros()));
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
-    for (Eigen::Index col = 0; col < K.outerSize(); ++col) {
-      const int fc = free_index[static_cast<size_t>(col)];
-      for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) {
-        const int fr = free_index[static_cast<size_t>(it.row())];
-        if (fr < 0) continue;
-        if (fc >= 0)
-          block.emplace_back(fr, fc, it.value());
-        else
-          rhs.row(fr) -= it.value() * map.image.row(col);
-      }
-    }
-    Eigen::SparseMatrix<double> Kff(m, m);
-    Kff.setFromTriplets(block.begin(), block.end());
-    const auto tf = Clock::now();
-    const CholeskySolver solver(Kff);
-    map.seconds_factorize = seconds_since(tf);
-    const Eigen::MatrixXd X = solver.solve(rhs);
-    for (Eigen::Index i = 0; i < m; ++i) map.image.row(free_vertices[static_cast<size_t>(i)]) = X.row(i);
+    throw MeshingError(std::string("volume map: the tetrahedralization has a flat tet (") + e.what() + ")");
   }
   map.seconds_factorize_and_solve = seconds_since(t0);
 
