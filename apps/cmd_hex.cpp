@@ -36,6 +36,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     std::string path, out, keep, report, quads;
     int corners = 60, cells = 20000;
     double size = -1;
+    double untangle_seconds = UntangleOptions{}.max_seconds;
     bool no_align = false, no_padding = false;
   };
   auto args = std::make_shared<Args>();
@@ -49,6 +50,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   sub->add_flag("--no-padding", args->no_padding, "no padding layer along the boundary");
+  sub->add_option("--untangle-seconds", args->untangle_seconds, "time budget of the volume map's untangling; past it, exit 3")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   return {sub, [args, &g] {
             Progress progress(g.quiet);
             check_output_path(args->out);
@@ -61,6 +65,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.size = args->size;
             opt.align = !args->no_align;
             opt.padding = !args->no_padding;
+            opt.volume.untangle.max_seconds = args->untangle_seconds;
             const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             VolumeMesh hex = volume_mesh(r.hexes.hex);

@@ -247,6 +247,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
     std::string out, report;
     int morph = 0, corners = 60;
     double max_volume = -1;
+    double untangle_seconds = UntangleOptions{}.max_seconds;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("--surface", args->surfaces, "closed surface; the first is the outer boundary, the others inside it")
@@ -264,7 +265,10 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
       ->check(CLI::Range(8, 100000));
   sub->add_option("--report", args->report, "JSON report of the run");
   sub->add_option("--max-volume", args->max_volume,
-                  "TetGen volume bound; default: the regular tet of the mean surface edge length");
+                  "TetGen volume bound; default: the regular tet of three mean surface edge lengths");
+  sub->add_option("--untangle-seconds", args->untangle_seconds, "time budget of the untangling; past it, exit 3")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->footer(
       "Writes OUT with point data `target` (the image of every vertex) and `target_distance` (distance of the\n"
       "image to the nearest target surface, a scalar field of the target transferred onto the solid), cell\n"
@@ -312,6 +316,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
             for (const auto& p : placed) images.push_back(p.V);
             VolumeMapOptions vopt;
             vopt.max_volume = args->max_volume;
+            vopt.untangle.max_seconds = args->untangle_seconds;
             const VolumeMap vm =
                 k == 1 ? map_volume(surfaces[0], images[0], vopt) : map_nested_volume(surfaces, images, vopt);
             progress.stage("transfer");

@@ -16,7 +16,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   map_opt.corner_budget = opt.corner_budget;
   map_opt.align = opt.align;
   r.surface = polycube_map(surface, genus, map_opt);
-  r.volume = map_volume(r.surface.surface, r.surface.U);
+  r.volume = map_volume(r.surface.surface, r.surface.U, opt.volume);
 
   auto t = std::chrono::steady_clock::now();
   const auto& domain = r.surface.seed.domain;

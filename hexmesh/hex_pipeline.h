@@ -14,6 +14,7 @@ struct HexPipelineOptions {
   double size = -1;        ///< --size: hex edge length in input units
   bool align = true;
   bool padding = true;     ///< --no-padding skips the boundary layer
+  VolumeMapOptions volume; ///< tetrahedralization and untangling (--untangle-seconds)
   int smoothing_sweeps = 30;
 };
 

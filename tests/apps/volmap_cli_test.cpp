@@ -41,7 +41,8 @@ TEST(VolmapCli, NestedHead) {
   const std::string out = dir + "/head.vtu";
   const auto r = run_polyhex("--quiet volmap --surface " + nested + "head-scalp.off --target sphere --surface " + nested +
                              "head-skull.off --target polycube --surface " + nested +
-                             "head-brain.off --target cube --morph 2 -o " + out + " --report " + dir + "/report.json");
+                             "head-brain.off --target cube --morph 2 -o " + out + " --report " + dir +
+                             "/report.json --untangle-seconds 900");  // wall time must not decide a test
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const VolumeMesh m = read_volume_mesh(out);
   ASSERT_GT(m.T.rows(), 0);
