@@ -13,15 +13,7 @@ namespace polyhex::app {
 namespace {
 
 void write_keep(const std::string& dir, const HexPipelineResult& r) {
-  const PolycubeMap& m = r.surface;
-  const auto& d = m.seed.domain;
-  Field facet{"facet", Eigen::VectorXd::LinSpaced(d.Q.rows(), 0, static_cast<double>(d.Q.rows() - 1)), true};
-  Field axis{"axis", d.axis.cast<double>(), true};
-  write_vtp(dir + "/domain.vtp", m.domain_V, d.Q, {}, {facet, axis});
-  write_vtp(dir + "/surface_map.vtp", m.surface.V, m.surface.F, {{"polycube", m.U, false}},
-            {{"patch", m.layout.face_patch.cast<double>(), true},
-             {"angle_distortion", m.distortion.per_triangle_angle, false},
-             {"area_distortion", m.distortion.per_triangle_area, false}});
+  write_surface_stage(dir, r.surface);
   VolumeMesh tets = volume_mesh(r.volume.tets);
   tets.point_data.push_back({"polycube", r.volume.image, false});
   tets.cell_data.push_back({"region", r.volume.region.cast<double>(), true});
@@ -72,16 +64,12 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             hex.cell_data.push_back({"scaled_jacobian", r.scaled_jacobian, false});
             write_volume_mesh(args->out, hex);
             if (!args->quads.empty()) write_vtp(args->quads, r.hexes.hex.V, hex_boundary(r.hexes.hex.H));
-            const auto& d = r.surface.seed.domain;
             nlohmann::json report = {
                 {"polyhex_version", kVersion},
                 {"input", {{"path", args->path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
                            {"genus", in.report.genus[0]}}},
-                {"polycube", {{"corner_budget", args->corners}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"genus", d.genus}}},
-                {"surface_map",
-                 {{"initial", {{"angle_distortion", r.surface.distortion.angle}, {"area_distortion", r.surface.distortion.area}}},
-                  {"final", {{"angle_distortion", r.surface.distortion.angle}, {"area_distortion", r.surface.distortion.area}}},
-                  {"flipped_triangles", r.surface.flipped}, {"iterations", 0}, {"optimized", false}}},
+                {"polycube", polycube_json(r.surface, args->corners)},
+                {"surface_map", surface_map_json(r.surface, in.report.vertices)},
                 {"volume_map",
                  {{"tets", r.volume.tets.T.rows()}, {"inverted_tets", r.volume.inverted_after},
                   {"inverted_before_untangling", r.volume.inverted_before},

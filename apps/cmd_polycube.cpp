@@ -9,26 +9,6 @@
 
 namespace polyhex::app {
 
-namespace {
-
-nlohmann::json distortion_json(const Distortion& d) {
-  return {{"angle_distortion", d.angle}, {"area_distortion", d.area}};
-}
-
-void write_outputs(const std::string& dir, const PolycubeMap& m) {
-  const auto& d = m.seed.domain;
-  Field facet{"facet", Eigen::VectorXd::LinSpaced(d.Q.rows(), 0, static_cast<double>(d.Q.rows() - 1)), true};
-  Field axis{"axis", d.axis.cast<double>(), true};
-  write_vtp(dir + "/domain.vtp", m.domain_V, d.Q, {}, {facet, axis});
-  Field polycube{"polycube", m.U, false};
-  Field patch{"patch", m.layout.face_patch.cast<double>(), true};
-  Field angle{"angle_distortion", m.distortion.per_triangle_angle, false};
-  Field area{"area_distortion", m.distortion.per_triangle_area, false};
-  write_vtp(dir + "/surface_map.vtp", m.surface.V, m.surface.F, {polycube}, {patch, angle, area});
-}
-
-}  // namespace
-
 Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   auto* sub = app.add_subcommand("polycube", "the surface stage: polycube domain under a corner budget and the surface map");
   struct Args {
@@ -58,24 +38,18 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
             const PolycubeMap m = polycube_map(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             ensure_directory(args->dir);
-            write_outputs(args->dir, m);
-            const auto& d = m.seed.domain;
+            write_surface_stage(args->dir, m);
             nlohmann::json report = {
                 {"polyhex_version", kVersion},
                 {"input", {{"path", args->path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
                            {"genus", in.report.genus[0]}}},
-                {"polycube",
-                 {{"corner_budget", args->corners}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"edges", d.E.rows()},
-                  {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"corners_before_simplification", m.seed.corners_before},
-                  {"planes_removed", m.seed.planes_removed}, {"volume_error", m.seed.volume_error},
-                  {"aligned", opt.align}}},
-                {"surface_map",
-                 {{"initial", distortion_json(m.distortion)}, {"final", distortion_json(m.distortion)},
-                  {"flipped_triangles", m.flipped}, {"degenerate_images", m.degenerate}, {"iterations", 0}, {"optimized", false}, {"alpha", args->alpha},
-                  {"vertices", m.surface.V.rows()}, {"added_vertices", m.surface.V.rows() - in.report.vertices}}},
+                {"polycube", polycube_json(m, args->corners)},
+                {"surface_map", surface_map_json(m, in.report.vertices)},
                 {"timings_s", {{"polycube", m.seconds_domain}, {"layout", m.seconds_layout}, {"surface_map", m.seconds_map},
                                {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
+            report["polycube"]["aligned"] = opt.align;
+            report["surface_map"]["alpha"] = args->alpha;
             write_json(args->dir + "/report.json", report);
             progress.done();
             return 0;

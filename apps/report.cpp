@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/mesh_io.h"
 #include "io/surface_io.h"
 
 namespace polyhex::app {
@@ -51,6 +52,37 @@ void ensure_directory(const std::string& dir) {
   if (fs::is_directory(dir, ec)) return;
   if (!fs::create_directory(dir, ec) && !fs::is_directory(dir))
     throw IoError("cannot create " + dir + ": " + ec.message());
+}
+
+void write_surface_stage(const std::string& dir, const PolycubeMap& m) {
+  const auto& d = m.seed.domain;
+  const Field facet{"facet", Eigen::VectorXd::LinSpaced(d.Q.rows(), 0, static_cast<double>(d.Q.rows() - 1)), true};
+  const Field axis{"axis", d.axis.cast<double>(), true};
+  write_vtp(dir + "/domain.vtp", m.domain_V, d.Q, {}, {facet, axis});
+  write_vtp(dir + "/surface_map.vtp", m.surface.V, m.surface.F, {{"polycube", m.U, false}},
+            {{"patch", m.layout.face_patch.cast<double>(), true},
+             {"angle_distortion", m.distortion.per_triangle_angle, false},
+             {"area_distortion", m.distortion.per_triangle_area, false}});
+}
+
+nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
+  const auto& d = m.seed.domain;
+  return {{"corner_budget", corner_budget}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"edges", d.E.rows()},
+          {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"corners_before_simplification", m.seed.corners_before},
+          {"planes_removed", m.seed.planes_removed}, {"volume_error", m.seed.volume_error}};
+}
+
+nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {
+  const nlohmann::json distortion = {{"angle_distortion", m.distortion.angle}, {"area_distortion", m.distortion.area}};
+  // The optimization (Algorithm 1) is not implemented: the final map is the initial one.
+  return {{"initial", distortion},
+          {"final", distortion},
+          {"flipped_triangles", m.flipped},
+          {"degenerate_images", m.degenerate},
+          {"iterations", 0},
+          {"optimized", false},
+          {"vertices", m.surface.V.rows()},
+          {"added_vertices", m.surface.V.rows() - input_vertices}};
 }
 
 }  // namespace polyhex::app

@@ -7,6 +7,7 @@
 #include "core/mesh.h"
 #include "core/progress.h"
 #include "io/surface_validation.h"
+#include "surface/polycube_map.h"
 
 namespace polyhex::app {
 
@@ -30,5 +31,12 @@ void write_json(const std::string& path, const nlohmann::json& j);
 void check_output_directory(const std::string& dir);
 /// Creates `dir` if it does not exist (its parent must). @throws IoError
 void ensure_directory(const std::string& dir);
+
+/// DIR/domain.vtp and DIR/surface_map.vtp of the surface stage (CONTRACT.md).
+void write_surface_stage(const std::string& dir, const PolycubeMap& m);
+
+/// The report's "polycube" and "surface_map" objects for a surface-stage result.
+nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget);
+nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices);
 
 }  // namespace polyhex::app

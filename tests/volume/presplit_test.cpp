@@ -92,11 +92,7 @@ TEST(Presplit, SingleCubeSplitsItsDiagonal) {
 
 TEST(Presplit, CornerTetIsSplitAtItsCentroid) {
   // One tet: all its vertices and edges are on the boundary, so only the centroid split applies.
-  TetMesh m;
-  m.V.resize(4, 3);
-  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
-  m.T.resize(1, 4);
-  m.T << 0, 1, 2, 3;
+  const TetMesh m = test::corner_tet();
   const PresplitResult r = presplit(m);
   EXPECT_EQ(r.split_edges, 0);
   EXPECT_EQ(r.split_tets, 1);

@@ -39,6 +39,16 @@ inline TetMesh tet_grid(int n, double h = 1.0) {
   return m;
 }
 
+/// The corner tet of the unit cube: (0,0,0), e1, e2, e3; volume 1/6.
+inline TetMesh corner_tet() {
+  TetMesh m;
+  m.V.resize(4, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  m.T.resize(1, 4);
+  m.T << 0, 1, 2, 3;
+  return m;
+}
+
 /// Index of grid vertex (i, j, k) of tet_grid(n).
 inline int grid_vertex(int n, int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); }
 

@@ -39,11 +39,7 @@ void expect_laplacian_invariants(const TetMesh& m) {
 
 TEST(TetLaplacian, SingleTetMatchesTheCotangentFormula) {
   // Corner tet of the unit cube: gradients -(1,1,1), e1, e2, e3 and volume 1/6.
-  TetMesh m;
-  m.V.resize(4, 3);
-  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
-  m.T.resize(1, 4);
-  m.T << 0, 1, 2, 3;
+  const TetMesh m = test::corner_tet();
   const Eigen::MatrixXd K = Eigen::MatrixXd(tet_laplacian(m));
   Eigen::Matrix4d expected;
   expected << 3, -1, -1, -1, -1, 1, 0, 0, -1, 0, 1, 0, -1, 0, 0, 1;
