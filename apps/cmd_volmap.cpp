@@ -344,7 +344,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
                   {"volume_map",
                    {{"tets", vm.tets.T.rows()}, {"vertices", vm.tets.V.rows()}, {"inverted_tets", vm.inverted_after},
                     {"inverted_before_untangling", vm.inverted_before}, {"split_edges", vm.split_edges},
-                    {"split_tets", vm.split_tets}, {"regions", vm.region.maxCoeff() + 1},
+                    {"split_faces", vm.split_faces}, {"split_tets", vm.split_tets}, {"regions", vm.region.maxCoeff() + 1},
                     {"map_over_factorization", vm.seconds_factorize > 0 ? map_seconds / vm.seconds_factorize : 0.0}}},
                   {"timings_s",
                    {{"tetrahedralize", vm.seconds_tetrahedralize}, {"presplit", vm.seconds_presplit},

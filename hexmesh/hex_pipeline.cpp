@@ -26,9 +26,10 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   r.quantized_image = r.quantization.apply(r.volume.image);
   r.inverted_after_quantization = count_inverted(r.volume.tets, r.quantized_image);
   if (r.inverted_after_quantization > 0) {
-    std::vector<char> fixed(r.volume.tets.V.rows(), 0);
-    for (int v : boundary_vertices(r.volume.tets)) fixed[v] = 1;
-    const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed);
+    // The same fixed vertices as the volume map's, so that its factorization preconditions.
+    std::vector<char> fixed(r.volume.tets.V.rows(), 1);
+    for (int v : r.volume.harmonic->free_vertices()) fixed[v] = 0;
+    const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed, opt.volume.untangle, r.volume.harmonic->preconditioner());
     if (u.inverted_after > 0)
       throw MeshingError("hex extraction: " + std::to_string(u.inverted_after) +
                          " image tets stay inverted after quantizing the polycube");

@@ -45,13 +45,9 @@ void check_connected_to_fixed(const TetMesh& mesh, const std::vector<char>& is_f
 
 }  // namespace
 
-Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,
-                              double* factorize_seconds) {
-  const Eigen::Index n = mesh.V.rows();
+HarmonicMap::HarmonicMap(const TetMesh& mesh, const Eigen::VectorXi& fixed) : n_(mesh.V.rows()), fixed_(fixed) {
+  const Eigen::Index n = n_;
   if (fixed.size() == 0) throw InvalidInput("harmonic map: no fixed vertex");
-  if (values.rows() != fixed.size())
-    throw InvalidInput("harmonic map: " + std::to_string(fixed.size()) + " fixed vertices but " +
-                       std::to_string(values.rows()) + " values");
   std::vector<char> is_fixed(static_cast<size_t>(n), 0);
   for (Eigen::Index i = 0; i < fixed.size(); ++i) {
     const int v = fixed(i);
@@ -64,43 +60,76 @@ Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed,
     is_fixed[static_cast<size_t>(v)] = 1;
   }
   const Eigen::SparseMatrix<double> K = tet_laplacian(mesh);  // also validates the tets
-
-  Eigen::MatrixX3d image(n, 3);
-  for (Eigen::Index i = 0; i < fixed.size(); ++i) image.row(fixed(i)) = values.row(i);
-  if (fixed.size() == n) return image;
+  if (fixed.size() == n) return;
   check_connected_to_fixed(mesh, is_fixed);
 
   // Free vertices get consecutive indices; the system is K_ff X = -K_fb B.
-  std::vector<int> free_index(static_cast<size_t>(n), -1);
-  std::vector<int> free_vertices;
+  std::vector<int> free_index(static_cast<size_t>(n), -1), fixed_index(static_cast<size_t>(n), -1);
+  for (Eigen::Index i = 0; i < fixed.size(); ++i) fixed_index[static_cast<size_t>(fixed(i))] = static_cast<int>(i);
   for (int v = 0; v < n; ++v)
     if (!is_fixed[static_cast<size_t>(v)]) {
-      free_index[static_cast<size_t>(v)] = static_cast<int>(free_vertices.size());
-      free_vertices.push_back(v);
+      free_index[static_cast<size_t>(v)] = static_cast<int>(free_vertices_.size());
+      free_vertices_.push_back(v);
     }
-  const Eigen::Index m = static_cast<Eigen::Index>(free_vertices.size());
-  std::vector<Eigen::Triplet<double>> block;
-  block.reserve(static_cast<size_t>(K.nonZeros()));
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
+  const Eigen::Index m = static_cast<Eigen::Index>(free_vertices_.size());
+  std::vector<Eigen::Triplet<double>> ff, fb;
+  ff.reserve(static_cast<size_t>(K.nonZeros()));
   for (Eigen::Index col = 0; col < K.outerSize(); ++col) {
     const int fc = free_index[static_cast<size_t>(col)];
     for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) {
       const int fr = free_index[static_cast<size_t>(it.row())];
       if (fr < 0) continue;
       if (fc >= 0)
-        block.emplace_back(fr, fc, it.value());
+        ff.emplace_back(fr, fc, it.value());
       else
-        rhs.row(fr) -= it.value() * image.row(col);
+        fb.emplace_back(fr, fixed_index[static_cast<size_t>(col)], it.value());
     }
   }
   Eigen::SparseMatrix<double> Kff(m, m);
-  Kff.setFromTriplets(block.begin(), block.end());
+  Kff.setFromTriplets(ff.begin(), ff.end());
+  K_fb_.resize(m, fixed.size());
+  K_fb_.setFromTriplets(fb.begin(), fb.end());
   const auto start = std::chrono::steady_clock::now();
-  const CholeskySolver solver(Kff);
-  if (factorize_seconds) *factorize_seconds = seconds_since(start);
-  const Eigen::MatrixXd X = solver.solve(rhs);
-  for (Eigen::Index i = 0; i < m; ++i) image.row(free_vertices[static_cast<size_t>(i)]) = X.row(i);
+  solver_ = std::make_unique<CholeskySolver>(Kff);
+  factorize_seconds_ = seconds_since(start);
+}
+
+HarmonicMap::~HarmonicMap() = default;
+HarmonicMap::HarmonicMap(HarmonicMap&&) noexcept = default;
+HarmonicMap& HarmonicMap::operator=(HarmonicMap&&) noexcept = default;
+
+Eigen::MatrixX3d HarmonicMap::map(const Eigen::MatrixX3d& values) const {
+  if (values.rows() != fixed_.size())
+    throw InvalidInput("harmonic map: " + std::to_string(fixed_.size()) + " fixed vertices but " +
+                       std::to_string(values.rows()) + " values");
+  Eigen::MatrixX3d image(n_, 3);
+  for (Eigen::Index i = 0; i < fixed_.size(); ++i) image.row(fixed_(i)) = values.row(i);
+  if (!solver_) return image;
+  const Eigen::MatrixXd X = solver_->solve(-(K_fb_ * values));
+  for (Eigen::Index i = 0; i < X.rows(); ++i) image.row(free_vertices_[static_cast<size_t>(i)]) = X.row(i);
   return image;
+}
+
+void HarmonicMap::precondition(Eigen::VectorXd& g) const {
+  const Eigen::Index m = static_cast<Eigen::Index>(free_vertices_.size());
+  if (g.size() != 3 * m)
+    throw InvalidInput("harmonic map: a gradient of " + std::to_string(g.size()) + " values for " +
+                       std::to_string(m) + " free vertices");
+  if (!solver_) return;
+  // Row-major #free x 3 view of g: vertex i's coordinates are contiguous.
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  Eigen::Map<Rows> G(g.data(), m, 3);
+  G = solver_->solve(G);
+}
+
+Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,
+                              double* factorize_seconds) {
+  if (values.rows() != fixed.size())
+    throw InvalidInput("harmonic map: " + std::to_string(fixed.size()) + " fixed vertices but " +
+                       std::to_string(values.rows()) + " values");
+  const HarmonicMap h(mesh, fixed);
+  if (factorize_seconds) *factorize_seconds = h.factorize_seconds();
+  return h.map(values);
 }
 
 Eigen::VectorXd image_volumes(const TetMesh& mesh, const Eigen::MatrixX3d& image) {

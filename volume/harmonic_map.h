@@ -1,5 +1,11 @@
 #pragma once
 // Harmonic (P1 Dirichlet-energy minimizing) maps of tet meshes with prescribed boundary images.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
 #include "core/mesh.h"
 
 namespace polyhex {
@@ -19,6 +25,45 @@ namespace polyhex {
 /// @param factorize_seconds  if given, receives the time of the factorization alone (for reports)
 Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,
                               double* factorize_seconds = nullptr);
+
+class CholeskySolver;
+
+/// The harmonic map of one tet mesh with one set of fixed vertices, owning the factorization of the
+/// interior block K_ff of the P1 stiffness matrix: map() solves for any boundary values, and
+/// precondition() applies K_ff^-1 to a gradient over the free vertices, which makes it the
+/// preconditioner of the untangling of the same mesh (volume/untangle.h) without a second
+/// factorization.
+class HarmonicMap {
+ public:
+  /// Validates, assembles and factorizes (once; nothing when every vertex is fixed).
+  /// @throws as harmonic_map()
+  HarmonicMap(const TetMesh& mesh, const Eigen::VectorXi& fixed);
+  ~HarmonicMap();
+  HarmonicMap(HarmonicMap&&) noexcept;
+  HarmonicMap& operator=(HarmonicMap&&) noexcept;
+
+  /// #V x 3 images; the rows of the fixed vertices are `values` (#fixed x 3, row i for fixed(i))
+  /// bit for bit. @throws InvalidInput if values has a row count other than #fixed
+  Eigen::MatrixX3d map(const Eigen::MatrixX3d& values) const;
+  /// The vertices that are not fixed, ascending: the order of precondition()'s coordinates.
+  const std::vector<int>& free_vertices() const { return free_vertices_; }
+  /// g (3 #free, coordinates of free vertex i at 3i..3i+2) := K_ff^-1 g, per coordinate.
+  void precondition(Eigen::VectorXd& g) const;
+  /// precondition() as an L-BFGS preconditioner (for untangle()); it refers to *this.
+  std::function<void(Eigen::VectorXd&)> preconditioner() const {
+    return [this](Eigen::VectorXd& g) { precondition(g); };
+  }
+  /// Seconds the factorization took.
+  double factorize_seconds() const { return factorize_seconds_; }
+
+ private:
+  Eigen::Index n_ = 0;
+  Eigen::VectorXi fixed_;
+  std::vector<int> free_vertices_;
+  Eigen::SparseMatrix<double> K_fb_;  ///< #free x #fixed coupling block of the stiffness matrix
+  std::unique_ptr<CholeskySolver> solver_;
+  double factorize_seconds_ = 0;
+};
 
 /// Signed volumes of the tets of `mesh` with the vertices moved to `image`.
 /// @param image  #V x 3 positions

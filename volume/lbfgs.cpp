@@ -109,7 +109,8 @@ class LineSearch {
 
 }  // namespace
 
-LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const LbfgsOptions& opt) {
+LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const LbfgsOptions& opt,
+                           const Preconditioner& precondition) {
   LbfgsResult result;
   Point cur;
   cur.x = x0;
@@ -139,9 +140,17 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
     double alpha = 1;
     if (!pairs.empty()) {
       const auto& [s, y] = pairs.back();
-      d *= s.dot(y) / y.squaredNorm();
+      if (precondition) {
+        Eigen::VectorXd Py = y;
+        precondition(Py);
+        precondition(d);
+        d *= s.dot(y) / y.dot(Py);
+      } else {
+        d *= s.dot(y) / y.squaredNorm();
+      }
     } else {
-      alpha = opt.first_step / cur.g.lpNorm<Eigen::Infinity>();
+      if (precondition) precondition(d);
+      alpha = opt.first_step / d.lpNorm<Eigen::Infinity>();
     }
     for (size_t i = 0; i < pairs.size(); ++i) {
       const auto& [s, y] = pairs[i];
@@ -151,7 +160,8 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
     if (!(cur.slope < 0)) {  // not a descent direction: restart from steepest descent
       pairs.clear();
       d = -cur.g;
-      alpha = opt.first_step / cur.g.lpNorm<Eigen::Infinity>();
+      if (precondition) precondition(d);
+      alpha = opt.first_step / d.lpNorm<Eigen::Infinity>();
       cur.slope = cur.g.dot(d);
     }
     cur.alpha = 0;

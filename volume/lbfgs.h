@@ -29,7 +29,15 @@ struct LbfgsResult {
   bool converged = false;  ///< stopped on f_tolerance or g_tolerance (not on a limit or a failed search)
 };
 
+/// Replaces v by P^-1 v for a fixed symmetric positive definite P that approximates the Hessian up
+/// to a scale (for mesh energies: a Laplacian), the initial inverse-Hessian estimate of L-BFGS.
+using Preconditioner = std::function<void(Eigen::VectorXd& v)>;
+
 /// Minimizes `f` from x0. Never throws for a difficult objective: it returns the best point found.
-LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const LbfgsOptions& opt = {});
+/// With a preconditioner P the initial inverse-Hessian estimate of every iteration is
+/// gamma P^-1 with gamma = s.y / y.P^-1 y of the newest pair (Nocedal & Wright 7.20 in the metric
+/// of P), and the first step is along -P^-1 g.
+LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const LbfgsOptions& opt = {},
+                           const Preconditioner& precondition = {});
 
 }  // namespace polyhex

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -66,6 +67,35 @@ struct Work {
     }
   }
 
+  // The interior face (a b c) gets its centroid m; each of its two tets (a b c x) becomes
+  // (m b c x), (a m c x), (a b m x): a vertex of a tet replaced by a point of its own face keeps
+  // the orientation.
+  void split_face(int a, int b, int c) {
+    std::vector<int> around;
+    for (int t : tets_of[static_cast<size_t>(a)]) {
+      const Tet& q = T[static_cast<size_t>(t)];
+      if (std::find(q.begin(), q.end(), b) != q.end() && std::find(q.begin(), q.end(), c) != q.end()) around.push_back(t);
+    }
+    const int m = add_vertex((V[static_cast<size_t>(a)] + V[static_cast<size_t>(b)] + V[static_cast<size_t>(c)]) / 3);
+    for (int t : around) {
+      const Tet q = T[static_cast<size_t>(t)];
+      bool first = true;
+      for (int corner : {a, b, c}) {
+        Tet r = q;
+        *std::find(r.begin(), r.end(), corner) = m;
+        if (first) {  // tet t becomes the copy without a
+          auto& list = tets_of[static_cast<size_t>(corner)];
+          list.erase(std::find(list.begin(), list.end(), t));
+          T[static_cast<size_t>(t)] = r;
+          tets_of[static_cast<size_t>(m)].push_back(t);
+          first = false;
+        } else {
+          add_tet(r);
+        }
+      }
+    }
+  }
+
   // Tet t = (a b c d) with centroid m becomes (m b c d), (a m c d), (a b m d), (a b c m).
   void split_tet(int t) {
     const Tet q = T[static_cast<size_t>(t)];
@@ -85,30 +115,53 @@ struct Work {
   }
 };
 
-}  // namespace
 
-PresplitResult presplit(const TetMesh& mesh) {
+// Validated input as a Work mesh.
+Work load(const TetMesh& mesh) {
   check_tet_indices(mesh);
   for (Eigen::Index t = 0; t < mesh.T.rows(); ++t)
     if (!(tet_signed_volume(mesh.V.row(mesh.T(t, 0)), mesh.V.row(mesh.T(t, 1)), mesh.V.row(mesh.T(t, 2)),
                             mesh.V.row(mesh.T(t, 3))) > 0))
       throw InvalidInput("presplit: tet " + std::to_string(t) + " has non-positive volume");
+  Work w;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) w.add_vertex(mesh.V.row(v).transpose());
+  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) w.add_tet({mesh.T(t, 0), mesh.T(t, 1), mesh.T(t, 2), mesh.T(t, 3)});
+  return w;
+}
+
+TetMesh to_mesh(const Work& w) {
+  TetMesh m;
+  m.V.resize(static_cast<Eigen::Index>(w.V.size()), 3);
+  for (size_t v = 0; v < w.V.size(); ++v) m.V.row(static_cast<Eigen::Index>(v)) = w.V[v].transpose();
+  m.T.resize(static_cast<Eigen::Index>(w.T.size()), 4);
+  for (size_t t = 0; t < w.T.size(); ++t)
+    for (int k = 0; k < 4; ++k) m.T(static_cast<Eigen::Index>(t), k) = w.T[t][static_cast<size_t>(k)];
+  return m;
+}
+
+}  // namespace
+
+PresplitResult presplit(const TetMesh& mesh) {
   std::vector<char> on_boundary(static_cast<size_t>(mesh.V.rows()), 0);
   for (int v : boundary_vertices(mesh)) on_boundary[static_cast<size_t>(v)] = 1;
   std::unordered_set<std::uint64_t> boundary_edges;
   const Eigen::MatrixX3i B = boundary_faces(mesh);
-  for (Eigen::Index f = 0; f < B.rows(); ++f)
+  std::set<std::array<int, 3>> boundary_faces_set;
+  for (Eigen::Index f = 0; f < B.rows(); ++f) {
     for (int k = 0; k < 3; ++k) boundary_edges.insert(edge_key(B(f, k), B(f, (k + 1) % 3)));
+    std::array<int, 3> sorted{B(f, 0), B(f, 1), B(f, 2)};
+    std::sort(sorted.begin(), sorted.end());
+    boundary_faces_set.insert(sorted);
+  }
 
-  Work w;
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) w.add_vertex(mesh.V.row(v).transpose());
-  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) w.add_tet({mesh.T(t, 0), mesh.T(t, 1), mesh.T(t, 2), mesh.T(t, 3)});
+  Work w = load(mesh);
   auto boundary = [&](int v) { return static_cast<size_t>(v) < on_boundary.size() && on_boundary[static_cast<size_t>(v)]; };
 
   PresplitResult result;
-  // New vertices are interior, so neither split creates a new interior edge between two boundary
-  // vertices; an edge split removes every all-boundary tet around that edge. The loop therefore
-  // ends after one pass of each; it is written as a loop so that this reasoning is checked.
+  // New vertices are interior, so no split creates a new interior edge or face between boundary
+  // vertices; an edge split removes every all-boundary tet around that edge, a face split both tets
+  // of the face. The loop therefore ends after one pass of each; it is written as a loop so that
+  // this reasoning is checked.
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<std::uint64_t> to_split;
@@ -127,6 +180,29 @@ PresplitResult presplit(const TetMesh& mesh) {
     result.split_edges += static_cast<int>(to_split.size());
     changed |= !to_split.empty();
 
+    // Interior faces with three boundary vertices: if those land on one polycube facet, the
+    // two tets on either side of the face cannot both keep their orientation.
+    std::vector<std::array<int, 3>> faces;
+    {
+      std::set<std::array<int, 3>> seen_faces;
+      for (const Tet& q : w.T)
+        for (int skip = 0; skip < 4; ++skip) {
+          std::array<int, 3> f{};
+          int k = 0;
+          for (int j = 0; j < 4; ++j)
+            if (j != skip) f[static_cast<size_t>(k++)] = q[static_cast<size_t>(j)];
+          if (!boundary(f[0]) || !boundary(f[1]) || !boundary(f[2])) continue;
+          std::sort(f.begin(), f.end());
+          if (boundary_faces_set.count(f)) continue;
+          if (seen_faces.insert(f).second) faces.push_back(f);
+        }
+    }
+    std::sort(faces.begin(), faces.end());
+    for (const auto& f : faces) w.split_face(f[0], f[1], f[2]);
+    result.split_faces += static_cast<int>(faces.size());
+    changed |= !faces.empty();
+
+    // What is left with four boundary vertices has all its faces on the boundary (a solid of one tet).
     const int tet_count = static_cast<int>(w.T.size());
     for (int t = 0; t < tet_count; ++t) {
       const Tet& q = w.T[static_cast<size_t>(t)];
@@ -138,11 +214,7 @@ PresplitResult presplit(const TetMesh& mesh) {
     }
   }
 
-  result.mesh.V.resize(static_cast<Eigen::Index>(w.V.size()), 3);
-  for (size_t v = 0; v < w.V.size(); ++v) result.mesh.V.row(static_cast<Eigen::Index>(v)) = w.V[v].transpose();
-  result.mesh.T.resize(static_cast<Eigen::Index>(w.T.size()), 4);
-  for (size_t t = 0; t < w.T.size(); ++t)
-    for (int k = 0; k < 4; ++k) result.mesh.T(static_cast<Eigen::Index>(t), k) = w.T[t][static_cast<size_t>(k)];
+  result.mesh = to_mesh(w);
   return result;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// Refinement of a tet mesh before its boundary is mapped onto a polycube: no tet and no interior
-// edge may have all its vertices on the boundary, or the boundary map alone would decide its image
-// and crush it flat (a tet whose 4 boundary vertices land on one polycube face) or fold it.
+// Refinement of a tet mesh before its boundary is mapped onto a polycube: no tet, no interior face
+// and no interior edge may have all its vertices on the boundary, or the boundary map alone would
+// decide its image and crush it flat (a tet whose 4 boundary vertices land on one polycube face)
+// or fold it.
 #include "core/mesh.h"
 
 namespace polyhex {
@@ -9,12 +10,16 @@ namespace polyhex {
 struct PresplitResult {
   TetMesh mesh;          ///< the refined mesh: input vertices first, unmoved, then the new ones
   int split_edges = 0;   ///< interior edges split at their midpoint
+  int split_faces = 0;   ///< interior faces split at their centroid
   int split_tets = 0;    ///< tets split at their centroid
 };
 
 /// Splits (a) every interior edge whose two endpoints are boundary vertices, at its midpoint,
-/// together with every tet around it (each in two), then (b) every tet whose 4 vertices are on the
-/// boundary, at its centroid (into 4). Repeats until neither is left. The new vertices are interior
+/// together with every tet around it (each in two), then (b) every interior face whose 3 vertices
+/// are on the boundary, at its centroid (its two tets into 3 each: if the 3 land on one polycube
+/// facet, the face is flat there and one of its tets would have to invert), then (c) every tet
+/// whose 4 vertices are still on the boundary (only a solid of one tet), at its centroid (into 4).
+/// Repeats until none is left. The new vertices are interior
 /// and appended after the input ones, so boundary vertex indices, boundary faces and the
 /// positions of the input vertices do not change. Every output tet has positive volume and the
 /// total volume is preserved up to rounding.

@@ -5,6 +5,7 @@
 #include "core/progress.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -64,7 +65,7 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
     if (!(v > 0)) throw InvalidInput("untangle: reference tet " + std::to_string(t) + " has non-positive volume");
     R[static_cast<size_t>(t)] = opt.reference == ReferenceShape::Input ? E : std::cbrt(v / kRegularVolume) * regular;
     vol[static_cast<size_t>(t)] = v;
-    total += v;
+    total += vol[static_cast<size_t>(t)];
   }
   const double image_volume = opt.normalize_volume ? image_volumes(mesh, image).sum() : 0.0;
   // Scaling all references by s multiplies every J by 1/s; choose s so that sum w_t det J_t = sum w_t.
@@ -126,7 +127,7 @@ UntangleEnergy untangle_energy(const TetMesh& mesh, const Eigen::MatrixX3d& imag
 }
 
 UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
-                        const UntangleOptions& opt) {
+                        const UntangleOptions& opt, const Preconditioner& precondition) {
   check_inputs(mesh, image);
   if (is_fixed.size() != static_cast<size_t>(mesh.V.rows()))
     throw InvalidInput("untangle: " + std::to_string(is_fixed.size()) + " fixed flags for " +
@@ -150,6 +151,22 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
 
   double eps = opt.initial_eps, min_det = 0;
   energy(mesh, ref, X, eps, opt.lambda, nullptr, &min_det);
+  if (!(opt.initial_eps > 0)) {
+    // A fifth of the det J that 10% of the inverted tets fall below: the barrier is sharp for most
+    // of them from the start, and a few wildly inverted ones (slivers under a stretched boundary,
+    // det J -10^4 on the bunny) do not blunt it for all.
+    std::vector<double> negative;
+    for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) {
+      const double D = (edge_matrix(X, mesh, t) * ref.Rinv[static_cast<size_t>(t)]).determinant();
+      if (D <= 0) negative.push_back(D);
+    }
+    eps = 1e-6;
+    if (!negative.empty()) {
+      const auto q = negative.begin() + static_cast<std::ptrdiff_t>(negative.size() / 10);
+      std::nth_element(negative.begin(), q, negative.end());
+      eps = std::max(eps, 0.2 * std::abs(*q));
+    }
+  }
   LbfgsOptions lbfgs;
   lbfgs.max_iterations = opt.max_inner;
   lbfgs.memory = opt.lbfgs_memory;
@@ -168,7 +185,7 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
         return E;
       };
       const double E_prev = energy(mesh, ref, X, eps, opt.lambda, nullptr, nullptr);
-      const LbfgsResult r = minimize_lbfgs(objective, x, lbfgs);
+      const LbfgsResult r = minimize_lbfgs(objective, x, lbfgs, precondition);
       x = r.x;
       scatter(x);
       result.inner_iterations += r.iterations;
@@ -178,8 +195,9 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
       if (min_det > 0 && count_inverted(mesh, X) == 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E))
         break;
       // Paper, section 4: aim chi(min det, eps_next) at (1 - sigma) chi(min det, eps), sigma measuring
-      // how much this iteration still gained; once every det exceeds that target eps can vanish.
-      const double sigma = std::max(1 - E / E_prev, 0.1);
+      // how much this iteration still gained (at least opt.min_sigma); once every det exceeds that
+      // target eps can vanish.
+      const double sigma = std::max(1 - E / E_prev, opt.min_sigma);
       const double mu = (1 - sigma) * chi(min_det, eps);
       eps = min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
     }

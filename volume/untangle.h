@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "volume/lbfgs.h"
 
 namespace polyhex {
 
@@ -22,7 +23,14 @@ struct UntangleOptions {
   /// 3446 tets inverted after 100 outer iterations where Regular untangled all in 22.
   ReferenceShape reference = ReferenceShape::Regular;
   bool normalize_volume = true; ///< scale all references so that their total volume is the image's
-  double initial_eps = 1;       ///< eps of the first outer iteration (det J is normalized to ~1)
+  /// eps of the first outer iteration (det J is normalized to ~1); <= 0: automatic, a fifth of
+  /// |det J| at the 10% quantile of the inverted tets.
+  double initial_eps = -1;
+  /// Least sigma of the eps update (the paper uses 0.1): each outer iteration shrinks eps by at
+  /// least sqrt(1 - min_sigma) while tets are inverted. Measured with the Laplacian
+  /// preconditioner (time to no inverted tet): horse at 60 corners 36.7 s with 0.1, 17.1 s with
+  /// 0.3, 15.3 s with 0.6; spot at 20 3.5 / 3.1 / 1.8 s; goathead at 20 16.7 / 7.7 / 4.9 s.
+  double min_sigma = 0.6;
   double energy_tolerance = 1e-5;  ///< stop once fold-free and an outer iteration lowers E by less (relative)
   double inner_tolerance = 1e-9;   ///< L-BFGS stops when a step lowers E by less (relative), or
                                    ///< when max |gradient| fell by this factor
@@ -54,9 +62,14 @@ struct UntangleResult {
 /// @param mesh      reference tets, positive volume
 /// @param image     #V x 3 initial map, finite
 /// @param is_fixed  #V flags, nonzero for vertices that must not move
+/// @param precondition  optional L-BFGS preconditioner over the free vertices (those without
+///        is_fixed, ascending, coordinates of the i-th at 3i..3i+2): HarmonicMap::precondition of
+///        the same mesh and fixed set, whose Laplacian is close to the Hessian of the shape term.
+///        Measured on the bunny's volume map (60 corners, 108K tets, 5527 inverted): 2182 left after
+///        60 s without it, 337 with it (paper's eps schedule, both).
 /// @throws InvalidInput on sizes that do not match, non-finite image, bad tets
 UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
-                        const UntangleOptions& opt = {});
+                        const UntangleOptions& opt = {}, const Preconditioner& precondition = {});
 
 /// The energy E minimized by untangle() at `image` for a given eps (with opt.lambda,
 /// opt.reference and opt.normalize_volume), with its gradient over all vertices. The gradient is

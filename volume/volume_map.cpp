@@ -31,7 +31,7 @@ double mean_edge_length(const TriMesh& m) {
 struct RegionSplit {
   TetMesh mesh;
   Eigen::VectorXi region;
-  int split_edges = 0, split_tets = 0;
+  int split_edges = 0, split_faces = 0, split_tets = 0;
 };
 
 // presplit() on each region alone, so that the internal facets count as boundary: a tet or an
@@ -46,6 +46,7 @@ RegionSplit presplit_regions(const TetMesh& mesh, const Eigen::VectorXi& region)
     out.mesh = std::move(p.mesh);
     out.region = Eigen::VectorXi::Constant(out.mesh.T.rows(), region.size() > 0 ? region(0) : 0);
     out.split_edges = p.split_edges;
+    out.split_faces = p.split_faces;
     out.split_tets = p.split_tets;
     return out;
   }
@@ -70,6 +71,7 @@ RegionSplit presplit_regions(const TetMesh& mesh, const Eigen::VectorXi& region)
     for (size_t i = 0; i < global.size(); ++i) sub.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(global[i]);
     const PresplitResult p = presplit(sub);
     out.split_edges += p.split_edges;
+    out.split_faces += p.split_faces;
     out.split_tets += p.split_tets;
     for (Eigen::Index v = sub.V.rows(); v < p.mesh.V.rows(); ++v) {
       global.push_back(n + static_cast<int>(added.size()));
@@ -94,91 +96,6 @@ RegionSplit presplit_regions(const TetMesh& mesh, const Eigen::VectorXi& region)
   return out;
 }
 
-// Untangles only around the inverted tets: the free vertices within `rings` tet-rings of them move,
-// the sub-mesh of the tets that touch those is handed to untangle() with everything else fixed. The
-// harmonic map folds in a few places (a few hundred of 10^5 tets), and untangling the whole mesh
-// costs hundreds of factorizations. Doubles the rings while tets stay inverted; the last try is the
-// whole mesh.
-Eigen::MatrixX3d untangle_locally(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
-                                  const UntangleOptions& opt) {
-  const Eigen::Index n = mesh.V.rows();
-  std::vector<std::vector<int>> tets_of(static_cast<size_t>(n));
-  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t)
-    for (int k = 0; k < 4; ++k) tets_of[static_cast<size_t>(mesh.T(t, k))].push_back(static_cast<int>(t));
-  Eigen::MatrixX3d current = image;
-  const auto start = Clock::now();
-  UntangleOptions budget = opt;
-  for (int rings = 3; rings <= 48; rings *= 2) {
-    budget.max_seconds = opt.max_seconds - seconds_since(start);  // one time budget for all rounds
-    if (budget.max_seconds <= 0) return current;
-    const Eigen::VectorXd vol = image_volumes(mesh, current);
-    std::vector<char> region(static_cast<size_t>(n), 0);
-    std::vector<int> frontier;
-    for (Eigen::Index t = 0; t < mesh.T.rows(); ++t)
-      if (vol(t) <= 0)
-        for (int k = 0; k < 4; ++k) {
-          const int v = mesh.T(t, k);
-          if (!is_fixed[static_cast<size_t>(v)] && !region[static_cast<size_t>(v)]) {
-            region[static_cast<size_t>(v)] = 1;
-            frontier.push_back(v);
-          }
-        }
-    if (frontier.empty()) return current;
-    for (int r = 0; r < rings; ++r) {
-      std::vector<int> next;
-      for (int v : frontier)
-        for (int t : tets_of[static_cast<size_t>(v)])
-          for (int k = 0; k < 4; ++k) {
-            const int w = mesh.T(t, k);
-            if (!is_fixed[static_cast<size_t>(w)] && !region[static_cast<size_t>(w)]) {
-              region[static_cast<size_t>(w)] = 1;
-              next.push_back(w);
-            }
-          }
-      frontier = std::move(next);
-    }
-    // The tets touching the region, with their vertices renumbered.
-    std::vector<int> local(static_cast<size_t>(n), -1), global;
-    std::vector<Eigen::RowVector4i> tets;
-    std::vector<char> seen(static_cast<size_t>(mesh.T.rows()), 0);
-    for (Eigen::Index v = 0; v < n; ++v) {
-      if (!region[static_cast<size_t>(v)]) continue;
-      for (int t : tets_of[static_cast<size_t>(v)]) {
-        if (seen[static_cast<size_t>(t)]) continue;
-        seen[static_cast<size_t>(t)] = 1;
-        Eigen::RowVector4i q;
-        for (int k = 0; k < 4; ++k) {
-          const int w = mesh.T(t, k);
-          if (local[static_cast<size_t>(w)] < 0) {
-            local[static_cast<size_t>(w)] = static_cast<int>(global.size());
-            global.push_back(w);
-          }
-          q(k) = local[static_cast<size_t>(w)];
-        }
-        tets.push_back(q);
-      }
-    }
-    const bool whole = tets.size() == static_cast<size_t>(mesh.T.rows()) || rings * 2 > 48;
-    if (whole) return untangle(mesh, current, is_fixed, budget).image;
-    TetMesh sub;
-    sub.V.resize(static_cast<Eigen::Index>(global.size()), 3);
-    Eigen::MatrixX3d sub_image(sub.V.rows(), 3);
-    std::vector<char> sub_fixed(global.size(), 0);
-    for (size_t i = 0; i < global.size(); ++i) {
-      sub.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(global[i]);
-      sub_image.row(static_cast<Eigen::Index>(i)) = current.row(global[i]);
-      sub_fixed[i] = region[static_cast<size_t>(global[i])] ? 0 : 1;
-    }
-    sub.T.resize(static_cast<Eigen::Index>(tets.size()), 4);
-    for (size_t t = 0; t < tets.size(); ++t) sub.T.row(static_cast<Eigen::Index>(t)) = tets[t];
-    const UntangleResult u = untangle(sub, sub_image, sub_fixed, budget);
-    for (size_t i = 0; i < global.size(); ++i)
-      if (!sub_fixed[i]) current.row(global[i]) = u.image.row(static_cast<Eigen::Index>(i));
-    if (u.inverted_after == 0) return current;
-  }
-  return current;
-}
-
 // Tetrahedralized solid (with region labels) + boundary images of its first rows -> the map.
 VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eigen::MatrixX3d& all_images,
                      const VolumeMapOptions& opt, VolumeMap map) {
@@ -187,6 +104,7 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   map.tets = std::move(split.mesh);
   map.region = std::move(split.region);
   map.split_edges = split.split_edges;
+  map.split_faces = split.split_faces;
   map.split_tets = split.split_tets;
   map.seconds_presplit = seconds_since(t0);
 
@@ -210,17 +128,20 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
     else values.row(static_cast<Eigen::Index>(i)) = map.tets.V.row(v);
   }
   try {
-    map.image = harmonic_map(map.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())),
-                             values, &map.seconds_factorize);
+    map.harmonic = std::make_shared<const HarmonicMap>(
+        map.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
   } catch (const InvalidInput& e) {
     // A flat tet here is TetGen's or the presplit's (a sliver at a sharp feature), not the user's.
     throw MeshingError(std::string("volume map: the tetrahedralization has a flat tet (") + e.what() + ")");
   }
+  map.seconds_factorize = map.harmonic->factorize_seconds();
+  map.image = map.harmonic->map(values);
   map.seconds_factorize_and_solve = seconds_since(t0);
 
+  // Untangling with the same factorization as its preconditioner: no second one.
   t0 = Clock::now();
   const int before = count_inverted(map.tets, map.image);
-  if (before > 0) map.image = untangle_locally(map.tets, map.image, is_fixed, opt.untangle);
+  if (before > 0) map.image = untangle(map.tets, map.image, is_fixed, opt.untangle, map.harmonic->preconditioner()).image;
   map.seconds_untangle = seconds_since(t0);
   map.inverted_before = before;
   map.inverted_after = before > 0 ? count_inverted(map.tets, map.image) : 0;

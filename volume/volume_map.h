@@ -3,9 +3,11 @@
 // tetrahedralized with its surfaces kept, refined so that no tet is decided by the boundary alone,
 // mapped harmonically with the surface images as Dirichlet values, and untangled to a map without
 // inverted tets.
+#include <memory>
 #include <vector>
 
 #include "core/mesh.h"
+#include "volume/harmonic_map.h"
 #include "volume/untangle.h"
 
 namespace polyhex {
@@ -24,7 +26,10 @@ struct VolumeMap {
   Eigen::MatrixX3d image;     ///< #tets.V images (boundary = the given boundary images)
   Eigen::VectorXi region;     ///< #tets.T region label (0 = outermost layer) — all 0 for one surface
   int inverted_before = 0, inverted_after = 0;  ///< image tets with volume <= 0 before/after untangling
-  int split_edges = 0, split_tets = 0;
+  int split_edges = 0, split_faces = 0, split_tets = 0;  ///< presplit() counts
+  /// The factorized Laplacian of `tets` with the boundary fixed: the untangling's preconditioner,
+  /// kept for untangling the same mesh again (after quantization) without factorizing again.
+  std::shared_ptr<const HarmonicMap> harmonic;
   double seconds_tetrahedralize = 0, seconds_factorize_and_solve = 0, seconds_untangle = 0;
   /// Parts of the above and the rest of the map, for the speed budget of the issue (the map without
   /// TetGen within 3 factorizations): the factorization alone (included in
@@ -34,7 +39,8 @@ struct VolumeMap {
 };
 
 /// One closed outward surface with the images of its vertices (on the target): tetrahedralize (surface kept),
-/// presplit, harmonic map with the surface images as Dirichlet values (one factorization), untangle.
+/// presplit, harmonic map with the surface images as Dirichlet values (one factorization), untangle
+/// (the whole mesh, L-BFGS preconditioned by that factorization).
 /// Vertices of `surface` that no triangle uses are not constrained.
 /// @param surface         closed, manifold, outward, without self-intersection (validated_surface())
 /// @param boundary_image  #surface.V x 3 images, a surface without self-intersection (e.g. on a polycube)

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace polyhex {
@@ -64,6 +66,47 @@ TEST(Lbfgs, StopsAtTheIterationLimitWithTheBestPoint) {
   EXPECT_FALSE(r.converged);
   Eigen::VectorXd g(2);
   EXPECT_LT(r.f, rosenbrock(x0, g));
+}
+
+}  // namespace
+}  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+// f = x'Ax/2 - b'x with A the 1D Dirichlet Laplacian of n points plus a small diagonal: condition
+// number about n^2, as for a mesh energy.
+struct Chain {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  explicit Chain(int n) : A(Eigen::MatrixXd::Zero(n, n)), b(Eigen::VectorXd::Ones(n)) {
+    for (int i = 0; i < n; ++i) {
+      A(i, i) = 2.001;
+      if (i > 0) A(i, i - 1) = A(i - 1, i) = -1;
+    }
+  }
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) const {
+    g = A * x - b;
+    return 0.5 * x.dot(A * x) - b.dot(x);
+  }
+};
+
+TEST(Lbfgs, PreconditionerWithTheExactHessianConvergesAtOnce) {
+  const Chain f(200);
+  const Eigen::LLT<Eigen::MatrixXd> llt(f.A);
+  const Eigen::VectorXd solution = llt.solve(f.b);
+  LbfgsOptions opt;
+  opt.max_iterations = 1000;
+  opt.g_tolerance = 1e-10;
+  opt.f_tolerance = 0;
+  const LbfgsResult plain = minimize_lbfgs(std::cref(f), Eigen::VectorXd::Zero(200), opt);
+  const Preconditioner exact = [&](Eigen::VectorXd& v) { v = llt.solve(v); };
+  opt.first_step = 1e9;  // the preconditioned step is the Newton step; do not shorten it
+  const LbfgsResult pre = minimize_lbfgs(std::cref(f), Eigen::VectorXd::Zero(200), opt, exact);
+  EXPECT_TRUE(pre.converged);
+  EXPECT_LE((pre.x - solution).cwiseAbs().maxCoeff(), 1e-6 * solution.cwiseAbs().maxCoeff());
+  EXPECT_LE(pre.iterations, 3);
+  EXPECT_GT(plain.iterations, 10 * pre.iterations) << "the preconditioner must matter";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <set>
 
@@ -10,6 +11,7 @@
 #include "tet_grid.h"
 #include "volume/tet_laplacian.h"
 #include "volume/tetrahedralize.h"
+#include "volume/untangle.h"
 
 namespace polyhex {
 namespace {
@@ -26,6 +28,7 @@ std::set<std::array<int, 3>> face_set(const Eigen::MatrixX3i& F) {
 
 struct Offenders {
   int edges = 0;  // interior edges with both ends on the boundary
+  int faces = 0;  // interior faces with all 3 vertices on the boundary
   int tets = 0;   // tets with all 4 vertices on the boundary
 };
 
@@ -33,7 +36,14 @@ Offenders offenders(const TetMesh& m) {
   std::vector<char> on_boundary(static_cast<size_t>(m.V.rows()), 0);
   for (int v : boundary_vertices(m)) on_boundary[static_cast<size_t>(v)] = 1;
   std::set<std::pair<int, int>> boundary_edges, bad;
+  std::set<std::array<int, 3>> bad_faces;
   const Eigen::MatrixX3i B = boundary_faces(m);
+  std::set<std::array<int, 3>> surface;  // vertex sets of the boundary faces
+  for (Eigen::Index f = 0; f < B.rows(); ++f) {
+    std::array<int, 3> sorted{B(f, 0), B(f, 1), B(f, 2)};
+    std::sort(sorted.begin(), sorted.end());
+    surface.insert(sorted);
+  }
   for (Eigen::Index f = 0; f < B.rows(); ++f)
     for (int k = 0; k < 3; ++k) boundary_edges.insert(std::minmax(B(f, k), B(f, (k + 1) % 3)));
   Offenders o;
@@ -49,8 +59,17 @@ Offenders offenders(const TetMesh& m) {
       }
     }
     o.tets += count == 4;
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int, 3> f{};
+      int k = 0, on = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != skip) on += on_boundary[static_cast<size_t>(f[static_cast<size_t>(k++)] = m.T(t, j))];
+      std::sort(f.begin(), f.end());
+      if (on == 3 && !surface.count(f)) bad_faces.insert(f);
+    }
   }
   o.edges = static_cast<int>(bad.size());
+  o.faces = static_cast<int>(bad_faces.size());
   return o;
 }
 
@@ -58,7 +77,7 @@ void expect_presplit_invariants(const TetMesh& in, const PresplitResult& r) {
   const TetMesh& out = r.mesh;
   ASSERT_GE(out.V.rows(), in.V.rows());
   EXPECT_EQ(out.V.topRows(in.V.rows()), in.V) << "input vertices first and unmoved";
-  EXPECT_EQ(out.V.rows() - in.V.rows(), r.split_edges + r.split_tets) << "one vertex per split";
+  EXPECT_EQ(out.V.rows() - in.V.rows(), r.split_edges + r.split_faces + r.split_tets) << "one vertex per split";
   double min_volume = 1e300, total = 0;
   for (Eigen::Index t = 0; t < out.T.rows(); ++t) {
     const double v = tet_signed_volume(out.V.row(out.T(t, 0)), out.V.row(out.T(t, 1)), out.V.row(out.T(t, 2)),
@@ -73,9 +92,10 @@ void expect_presplit_invariants(const TetMesh& in, const PresplitResult& r) {
   EXPECT_EQ(face_set(boundary_faces(out)), face_set(boundary_faces(in)));
   const Offenders o = offenders(out);
   EXPECT_EQ(o.edges, 0);
+  EXPECT_EQ(o.faces, 0);
   EXPECT_EQ(o.tets, 0);
   const PresplitResult again = presplit(out);
-  EXPECT_EQ(again.split_edges + again.split_tets, 0) << "idempotent";
+  EXPECT_EQ(again.split_edges + again.split_faces + again.split_tets, 0) << "idempotent";
 }
 
 TEST(Presplit, SingleCubeSplitsItsDiagonal) {
@@ -98,6 +118,33 @@ TEST(Presplit, CornerTetIsSplitAtItsCentroid) {
   EXPECT_EQ(r.split_tets, 1);
   EXPECT_EQ(r.mesh.T.rows(), 4);
   expect_presplit_invariants(m, r);
+}
+
+TEST(Presplit, BipyramidSplitsItsInteriorFaceAndThenUntangles) {
+  // Two tets on the face (a b c), every edge on the surface: both tets have 4 boundary vertices.
+  TetMesh m;
+  m.V.resize(5, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 1, 0.3, 0.3, -1;
+  m.T.resize(2, 4);
+  m.T << 0, 1, 2, 3, 0, 2, 1, 4;
+  ASSERT_EQ(offenders(m).faces, 1);
+  const PresplitResult r = presplit(m);
+  EXPECT_EQ(r.split_edges, 0);
+  EXPECT_EQ(r.split_faces, 1);
+  EXPECT_EQ(r.split_tets, 0);
+  EXPECT_EQ(r.mesh.T.rows(), 6);
+  expect_presplit_invariants(m, r);
+
+  // The boundary map flattens the top apex d onto the plane of (a b c), as a polycube facet does:
+  // a tet split at its centroid would need (a b c m) and the three others to sum to the flat
+  // (a b c d), so one of them would stay inverted; the face centre can go below the plane.
+  Eigen::MatrixX3d image = r.mesh.V;
+  image.row(3) << 0.3, 0.3, 0;
+  std::vector<char> fixed(static_cast<size_t>(r.mesh.V.rows()), 0);
+  for (int v = 0; v < 5; ++v) fixed[static_cast<size_t>(v)] = 1;
+  const UntangleResult u = untangle(r.mesh, image, fixed);
+  EXPECT_GT(u.inverted_before, 0);
+  EXPECT_EQ(u.inverted_after, 0);
 }
 
 TEST(Presplit, GridAndTetGenBall) {
