@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <set>
 
+#include <Eigen/SparseCore>
+#include <string>
+
+#include "core/cholesky_solver.h"
+#include "core/error.h"
 #include "core/exact_geometry.h"
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_quality.h"
@@ -90,6 +95,65 @@ Padding pad(const HexMesh& mesh, double depth) {
   return out;
 }
 
+HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
+  if (roles.size() != static_cast<size_t>(mesh.V.rows()))
+    throw InvalidInput("untangle_hexes: " + std::to_string(roles.size()) + " roles for " +
+                       std::to_string(mesh.V.rows()) + " vertices");
+  // The corner frames of hex_scaled_jacobian(): corner, then its neighbours along xi, eta, zeta.
+  constexpr int kCorner[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                 {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  const Eigen::Index nh = mesh.H.rows();
+  Eigen::MatrixX4i tets(8 * nh, 4);
+  std::vector<Eigen::Matrix3d> reference(static_cast<size_t>(8 * nh));
+  for (Eigen::Index h = 0; h < nh; ++h) {
+    double length = 0;
+    for (const auto& e : kEdges) length += (mesh.V.row(mesh.H(h, e[0])) - mesh.V.row(mesh.H(h, e[1]))).norm();
+    length /= 12;
+    for (int c = 0; c < 8; ++c) {
+      for (int k = 0; k < 4; ++k) tets(8 * h + c, k) = mesh.H(h, kCorner[c][k]);
+      reference[static_cast<size_t>(8 * h + c)] = length * Eigen::Matrix3d::Identity();
+    }
+  }
+  std::vector<char> fixed(roles.size(), 1);
+  std::vector<int> index(roles.size(), -1);
+  int free_count = 0;
+  for (size_t v = 0; v < roles.size(); ++v)
+    if (roles[v] == VertexRole::Free) {
+      fixed[v] = 0;
+      index[v] = free_count++;
+    }
+  HexUntangling out;
+  if (free_count == 0) return out;
+  // Graph Laplacian of the hex edges over the free vertices (each edge counted once per hex it
+  // is in), positive definite because every free vertex is linked to a fixed one.
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Eigen::Index h = 0; h < nh; ++h)
+    for (const auto& e : kEdges) {
+      const int a = index[static_cast<size_t>(mesh.H(h, e[0]))], b = index[static_cast<size_t>(mesh.H(h, e[1]))];
+      if (a >= 0) triplets.emplace_back(a, a, 1.0);
+      if (b >= 0) triplets.emplace_back(b, b, 1.0);
+      if (a >= 0 && b >= 0) {
+        triplets.emplace_back(a, b, -1.0);
+        triplets.emplace_back(b, a, -1.0);
+      }
+    }
+  Eigen::SparseMatrix<double> L(free_count, free_count);
+  L.setFromTriplets(triplets.begin(), triplets.end());
+  const CholeskySolver solver(L);
+  const Preconditioner precondition = [&](Eigen::VectorXd& g) {
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    Eigen::Map<Rows> G(g.data(), free_count, 3);
+    G = solver.solve(G);
+  };
+  const UntangleResult r = untangle(tets, reference, mesh.V, fixed, opt, precondition);
+  mesh.V = r.image;
+  out.inverted_before = r.inverted_before;
+  out.inverted_after = r.inverted_after;
+  out.iterations = r.iterations;
+  return out;
+}
+
 int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfaceProjector* surface,
            const SmoothingOptions& opt) {
   const auto hexes = vertex_hexes(mesh);
@@ -102,6 +166,14 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
       if (roles[a] != VertexRole::OnSurface || roles[b] != VertexRole::Free) neighbours[a].insert(b);
       if (roles[b] != VertexRole::OnSurface || roles[a] != VertexRole::Free) neighbours[b].insert(a);
     }
+  // Surface vertices stay within half their initial neighbour distance of where they started:
+  // sliding further along a curved surface pulls the boundary off tips and thin parts.
+  const Eigen::MatrixX3d origin = mesh.V;
+  std::vector<double> leash(mesh.V.rows(), 0.0);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    for (int w : neighbours[v]) leash[v] += (mesh.V.row(w) - mesh.V.row(v)).norm();
+    if (!neighbours[v].empty()) leash[v] *= 0.5 / static_cast<double>(neighbours[v].size());
+  }
   int accepted = 0;
   for (int sweep = 0; sweep < opt.sweeps; ++sweep) {
     int moved = 0;
@@ -113,17 +185,57 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
       centroid /= static_cast<double>(neighbours[v].size());
       const Eigen::RowVector3d start = mesh.V.row(v);
       const double before = min_sj(mesh, hexes[v]);
+      // Surface vertices of good hexes stay: smoothing them towards their neighbours on a curved
+      // surface pulls the boundary off the tips and ridges (goathead: Hausdorff 0.09 -> 0.22).
+      if (roles[v] == VertexRole::OnSurface && before >= opt.surface_below) continue;
+      double spacing = 0;
+      for (int w : neighbours[v]) spacing += (mesh.V.row(w) - start).norm();
+      spacing /= static_cast<double>(neighbours[v].size());
+      // Where v goes for a tentative position p; false when the surface point closest to p is
+      // farther from p than the neighbours are from v (across a thin part, not along the surface).
+      auto place = [&](const Eigen::RowVector3d& p) {
+        if (roles[v] != VertexRole::OnSurface) {
+          mesh.V.row(v) = p;
+          return true;
+        }
+        const Eigen::RowVector3d q = surface->closest(p.transpose()).transpose();
+        if ((q - p).norm() > spacing || (q - origin.row(v)).norm() > leash[v]) return false;
+        mesh.V.row(v) = q;
+        return true;
+      };
       // Full step, then shorter ones: keep the first that does not lower the worst hex.
+      bool done = false;
       for (double s : {1.0, 0.5, 0.25}) {
-        Eigen::RowVector3d target = start + s * (centroid - start);
-        if (roles[v] == VertexRole::OnSurface) target = surface->closest(target.transpose()).transpose();
-        mesh.V.row(v) = target;
-        if (min_sj(mesh, hexes[v]) > before + 1e-12) {
+        if (place(start + s * (centroid - start)) && min_sj(mesh, hexes[v]) > before + 1e-12) {
           ++moved;
+          done = true;
           break;
         }
         mesh.V.row(v) = start;
       }
+      // Surface vertices do not search: a step along an axis projected back can land across a
+      // thin part (goathead: Hausdorff 0.09 -> 0.18).
+      if (done || before >= opt.pattern_below || roles[v] == VertexRole::OnSurface) continue;
+      // A bad hex that the centroid does not help: pattern search along the axes (then back onto
+      // the surface), steps of half, a quarter and an eighth of the mean neighbour distance,
+      // keeping the best move that raises the worst hex.
+      double best = before;
+      Eigen::RowVector3d best_position = start;
+      for (double s : {0.5, 0.25, 0.125}) {
+        for (int axis = 0; axis < 6; ++axis) {
+          Eigen::RowVector3d p = start;
+          p(axis / 2) += (axis % 2 ? -s : s) * spacing;
+          if (!place(p)) continue;
+          const double q = min_sj(mesh, hexes[v]);
+          if (q > best + 1e-12) {
+            best = q;
+            best_position = mesh.V.row(v);
+          }
+        }
+        if (best > before) break;
+      }
+      mesh.V.row(v) = best_position;
+      if (best > before) ++moved;
     }
     accepted += moved;
     if (moved == 0) break;

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "volume/untangle.h"
 
 namespace polyhex {
 
@@ -18,6 +19,13 @@ Padding pad(const HexMesh& mesh, double depth = 0.25);
 
 struct SmoothingOptions {
   int sweeps = 30;  ///< passes over the free vertices
+  /// Free vertices whose worst hex stays below this after the centroid step also try a pattern
+  /// search.
+  double pattern_below = 0.3;
+  /// Surface vertices move only when their worst hex is below this: on goathead any surface
+  /// move of a vertex whose hexes were all positive (0.1 here) raised the Hausdorff distance
+  /// from 0.087 to 0.12 of the diagonal (a vertex sliding off a tip).
+  double surface_below = 0.0;
 };
 
 class SurfaceProjector;
@@ -25,10 +33,27 @@ class SurfaceProjector;
 /// Vertex roles in smoothing.
 enum class VertexRole : char { Free, Fixed, OnSurface };
 
+struct HexUntangling {
+  int inverted_before = 0;  ///< hex corners (of the 8 per hex) with a non-positive Jacobian, before
+  int inverted_after = 0;   ///< and after
+  int iterations = 0;       ///< outer iterations of untangle()
+};
+
+/// Untangles and shapes the hexes by moving the Free vertices (the others stay): untangle() over
+/// the 8 corner tets of every hex (corner and its three edge neighbours, the frames of the scaled
+/// Jacobian), each aiming at a cube corner of the hex's mean edge length, preconditioned by the
+/// graph Laplacian of the free vertices (one factorization).
+/// @param roles  #V
+/// @throws InvalidInput if roles does not have #V entries
+HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {});
+
 /// Moves every free vertex towards the centroid of its edge neighbours when that does not lower
 /// the lowest scaled Jacobian of its hexes (so an inverted hex can only get better), in sweeps.
-/// OnSurface vertices move to the surface point closest to the centroid of their boundary
-/// neighbours, under the same rule, so the boundary stays on the input surface.
+/// OnSurface vertices whose worst hex is below opt.surface_below move to the surface point
+/// closest to the centroid of their boundary neighbours, under the same rule, so the boundary
+/// stays on the input surface (the others stay where the map put them). A vertex whose
+/// worst hex is below opt.pattern_below and that the centroid does not help tries steps along the
+/// six axis directions (projected for OnSurface vertices) and takes the best that helps.
 /// @param roles  #V
 /// @return the number of accepted moves
 int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfaceProjector* surface,

@@ -1,5 +1,6 @@
 #include "hex_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/error.h"
@@ -59,6 +60,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     }
   }
   std::vector<VertexRole> roles(r.hexes.hex.V.rows(), VertexRole::Free);
+  auto t_untangle = std::chrono::steady_clock::now();
   const Eigen::Index grid_vertices = r.hexes.grid.V.rows();
   if (opt.padding) {
     Padding p = pad(r.hexes.hex);
@@ -74,6 +76,12 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     for (Eigen::Index v = 0; v < grid_vertices; ++v)
       if (on_grid_boundary[v]) roles[v] = feature[v] ? VertexRole::Fixed : VertexRole::OnSurface;
   }
+  t_untangle = std::chrono::steady_clock::now();
+  UntangleOptions hex_untangle = opt.volume.untangle;
+  hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
+  hex_untangle.max_stalled_outer = 3;  // corners locked by surface vertices are left to smooth()
+  r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
+  r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);

@@ -16,6 +16,7 @@ struct HexPipelineOptions {
   bool padding = true;     ///< --no-padding skips the boundary layer
   VolumeMapOptions volume; ///< tetrahedralization and untangling (--untangle-seconds)
   int smoothing_sweeps = 30;
+  double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
 };
 
 struct HexPipelineResult {
@@ -26,6 +27,8 @@ struct HexPipelineResult {
   int inverted_after_quantization = 0;  ///< image tets inverted by the quantization, before untangling them
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)
   double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
+  HexUntangling untangling;       ///< of the padded hexes' interior, before smoothing
+  double seconds_untangle_hexes = 0;
   int smoothing_moves = 0;
   Eigen::VectorXd scaled_jacobian;   ///< per hex
   QualityReport quality;

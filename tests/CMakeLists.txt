@@ -25,7 +25,8 @@ polyhex_test(io_tests
           io/real_meshes_test.cpp
   LIBS polyhex::io VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
 polyhex_test(hexmesh_tests
-  SOURCES hexmesh/hex_quality_test.cpp hexmesh/hex_extraction_test.cpp hexmesh/hex_pipeline_test.cpp
+  SOURCES hexmesh/hex_quality_test.cpp hexmesh/hex_extraction_test.cpp hexmesh/hex_optimization_test.cpp
+          hexmesh/hex_pipeline_test.cpp
   LIBS polyhex::hexmesh polyhex::examples VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)
 polyhex_test(surface_tests
   SOURCES surface/level_set_test.cpp surface/polycube_domain_test.cpp surface/polycube_seed_test.cpp surface/polycube_map_test.cpp

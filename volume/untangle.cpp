@@ -31,10 +31,10 @@ struct Reference {
   std::vector<double> weight;
 };
 
-Eigen::Matrix3d edge_matrix(const Eigen::MatrixX3d& X, const TetMesh& mesh, Eigen::Index t) {
+Eigen::Matrix3d edge_matrix(const Eigen::MatrixX3d& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
   Eigen::Matrix3d E;
-  const Eigen::Vector3d p0 = X.row(mesh.T(t, 0));
-  for (int k = 0; k < 3; ++k) E.col(k) = X.row(mesh.T(t, k + 1)).transpose() - p0;
+  const Eigen::Vector3d p0 = X.row(T(t, 0));
+  for (int k = 0; k < 3; ++k) E.col(k) = X.row(T(t, k + 1)).transpose() - p0;
   return E;
 }
 
@@ -60,7 +60,7 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
   std::vector<double> vol(static_cast<size_t>(n));
   double total = 0;
   for (Eigen::Index t = 0; t < n; ++t) {
-    const Eigen::Matrix3d E = edge_matrix(mesh.V, mesh, t);
+    const Eigen::Matrix3d E = edge_matrix(mesh.V, mesh.T, t);
     const double v = E.determinant() / 6;
     if (!(v > 0)) throw InvalidInput("untangle: reference tet " + std::to_string(t) + " has non-positive volume");
     R[static_cast<size_t>(t)] = opt.reference == ReferenceShape::Input ? E : std::cbrt(v / kRegularVolume) * regular;
@@ -81,14 +81,15 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
 }
 
 // E at X; adds dE/dX into *grad (#V x 3, zeroed here) when grad is given.
-double energy(const TetMesh& mesh, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
-              Eigen::MatrixX3d* grad, double* min_det) {
+double energy(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
+              Eigen::MatrixX3d* grad, double* min_det, int* nonpositive = nullptr) {
   if (grad) grad->setZero(X.rows(), 3);
   double E = 0, dmin = std::numeric_limits<double>::infinity();
-  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) {
+  int count = 0;
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
     const Eigen::Matrix3d& Rinv = ref.Rinv[static_cast<size_t>(t)];
     const double w = ref.weight[static_cast<size_t>(t)];
-    const Eigen::Matrix3d J = edge_matrix(X, mesh, t) * Rinv;
+    const Eigen::Matrix3d J = edge_matrix(X, T, t) * Rinv;
     // Cofactor matrix: d det J / d J.
     Eigen::Matrix3d C;
     C.row(0) = J.row(1).cross(J.row(2));
@@ -96,6 +97,7 @@ double energy(const TetMesh& mesh, const Reference& ref, const Eigen::MatrixX3d&
     C.row(2) = J.row(0).cross(J.row(1));
     const double D = J.row(0).dot(C.row(0));
     dmin = std::min(dmin, D);
+    count += D <= 0;
     const double c = chi(D, eps);
     const double dc = c / std::sqrt(eps * eps + D * D);  // d chi / d D
     const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
@@ -107,10 +109,11 @@ double energy(const TetMesh& mesh, const Reference& ref, const Eigen::MatrixX3d&
     const double dE_dD = w * (-2.0 / 3.0 * f / c * dc + lambda * (2 * D - g * dc) / c);
     const Eigen::Matrix3d dE_dJ = (2 * w * c23) * J + dE_dD * C;
     const Eigen::Matrix3d dE_dEdges = dE_dJ * Rinv.transpose();  // J = Edges * Rinv
-    for (int k = 0; k < 3; ++k) grad->row(mesh.T(t, k + 1)) += dE_dEdges.col(k).transpose();
-    grad->row(mesh.T(t, 0)) -= dE_dEdges.rowwise().sum().transpose();
+    for (int k = 0; k < 3; ++k) grad->row(T(t, k + 1)) += dE_dEdges.col(k).transpose();
+    grad->row(T(t, 0)) -= dE_dEdges.rowwise().sum().transpose();
   }
   if (min_det) *min_det = dmin;
+  if (nonpositive) *nonpositive = count;
   return E;
 }
 
@@ -122,23 +125,24 @@ UntangleEnergy untangle_energy(const TetMesh& mesh, const Eigen::MatrixX3d& imag
   if (!(eps > 0)) throw InvalidInput("untangle: eps must be positive, got " + std::to_string(eps));
   const Reference ref = make_reference(mesh, image, opt);
   UntangleEnergy out;
-  out.value = energy(mesh, ref, image, eps, opt.lambda, &out.gradient, &out.min_det);
+  out.value = energy(mesh.T, ref, image, eps, opt.lambda, &out.gradient, &out.min_det);
   return out;
 }
 
-UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
-                        const UntangleOptions& opt, const Preconditioner& precondition) {
-  check_inputs(mesh, image);
-  if (is_fixed.size() != static_cast<size_t>(mesh.V.rows()))
-    throw InvalidInput("untangle: " + std::to_string(is_fixed.size()) + " fixed flags for " +
-                       std::to_string(mesh.V.rows()) + " vertices");
-  const Reference ref = make_reference(mesh, image, opt);
+namespace {
 
+// The untangling proper, over tets T (any set: they may overlap) with references `ref`.
+UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& image,
+                   const std::vector<char>& is_fixed, const UntangleOptions& opt, const Preconditioner& precondition) {
+  if (is_fixed.size() != static_cast<size_t>(image.rows()))
+    throw InvalidInput("untangle: " + std::to_string(is_fixed.size()) + " fixed flags for " +
+                       std::to_string(image.rows()) + " vertices");
   UntangleResult result;
   result.image = image;
-  result.inverted_before = count_inverted(mesh, image);
+  double min_det = 0;
+  energy(T, ref, image, 1, opt.lambda, nullptr, &min_det, &result.inverted_before);
   std::vector<Eigen::Index> free_vertices;
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+  for (Eigen::Index v = 0; v < image.rows(); ++v)
     if (!is_fixed[static_cast<size_t>(v)]) free_vertices.push_back(v);
 
   Eigen::MatrixX3d& X = result.image;  // fixed rows are never written
@@ -149,15 +153,14 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
   Eigen::VectorXd x(3 * static_cast<Eigen::Index>(free_vertices.size()));
   for (size_t i = 0; i < free_vertices.size(); ++i) x.segment<3>(3 * static_cast<Eigen::Index>(i)) = X.row(free_vertices[i]);
 
-  double eps = opt.initial_eps, min_det = 0;
-  energy(mesh, ref, X, eps, opt.lambda, nullptr, &min_det);
+  double eps = opt.initial_eps;
   if (!(opt.initial_eps > 0)) {
     // A fifth of the det J that 10% of the inverted tets fall below: the barrier is sharp for most
     // of them from the start, and a few wildly inverted ones (slivers under a stretched boundary,
     // det J -10^4 on the bunny) do not blunt it for all.
     std::vector<double> negative;
-    for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) {
-      const double D = (edge_matrix(X, mesh, t) * ref.Rinv[static_cast<size_t>(t)]).determinant();
+    for (Eigen::Index t = 0; t < T.rows(); ++t) {
+      const double D = (edge_matrix(X, T, t) * ref.Rinv[static_cast<size_t>(t)]).determinant();
       if (D <= 0) negative.push_back(D);
     }
     eps = 1e-6;
@@ -173,27 +176,36 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
   lbfgs.f_tolerance = opt.inner_tolerance;
   lbfgs.g_tolerance = opt.inner_tolerance;
   // First trial step: a tenth of a typical edge of the image.
-  lbfgs.first_step = 0.1 * bounding_box_diagonal(image) / std::cbrt(std::max<double>(1, static_cast<double>(mesh.T.rows())));
+  lbfgs.first_step = 0.1 * bounding_box_diagonal(image) / std::cbrt(std::max<double>(1, static_cast<double>(T.rows())));
 
   const auto start = std::chrono::steady_clock::now();
+  int fewest_inverted = result.inverted_before, stalled = 0;
   if (!free_vertices.empty()) {
     for (int outer = 0; outer < opt.max_outer && seconds_since(start) < opt.max_seconds; ++outer) {
       const Objective objective = [&](const Eigen::VectorXd& y, Eigen::VectorXd& grad) {
         scatter(y);
-        const double E = energy(mesh, ref, X, eps, opt.lambda, &G, nullptr);
+        const double E = energy(T, ref, X, eps, opt.lambda, &G, nullptr);
         for (size_t i = 0; i < free_vertices.size(); ++i) grad.segment<3>(3 * static_cast<Eigen::Index>(i)) = G.row(free_vertices[i]);
         return E;
       };
-      const double E_prev = energy(mesh, ref, X, eps, opt.lambda, nullptr, nullptr);
+      const double E_prev = energy(T, ref, X, eps, opt.lambda, nullptr, nullptr);
       const LbfgsResult r = minimize_lbfgs(objective, x, lbfgs, precondition);
       x = r.x;
       scatter(x);
       result.inner_iterations += r.iterations;
       ++result.iterations;
       result.eps = eps;
-      const double E = energy(mesh, ref, X, eps, opt.lambda, nullptr, &min_det);
-      if (min_det > 0 && count_inverted(mesh, X) == 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E))
+      const double E = energy(T, ref, X, eps, opt.lambda, nullptr, &min_det);
+      if (min_det > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E))
         break;
+      int inverted = 0;
+      energy(T, ref, X, eps, opt.lambda, nullptr, nullptr, &inverted);
+      if (inverted < fewest_inverted) {
+        fewest_inverted = inverted;
+        stalled = 0;
+      } else if (inverted > 0 && ++stalled >= opt.max_stalled_outer) {
+        break;  // the same tets stay inverted: a configuration the fixed vertices lock
+      }
       // Paper, section 4: aim chi(min det, eps_next) at (1 - sigma) chi(min det, eps), sigma measuring
       // how much this iteration still gained (at least opt.min_sigma); once every det exceeds that
       // target eps can vanish.
@@ -202,9 +214,49 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
       eps = min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
     }
   }
-  energy(mesh, ref, X, std::max(eps, 1e-300), opt.lambda, nullptr, &result.min_det);
-  result.inverted_after = count_inverted(mesh, X);
+  energy(T, ref, X, std::max(eps, 1e-300), opt.lambda, nullptr, &result.min_det, &result.inverted_after);
   return result;
+}
+
+}  // namespace
+
+UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
+                        const UntangleOptions& opt, const Preconditioner& precondition) {
+  check_inputs(mesh, image);
+  UntangleResult result = run(mesh.T, make_reference(mesh, image, opt), image, is_fixed, opt, precondition);
+  // As documented: counted on the image volumes, as count_inverted() does.
+  result.inverted_before = count_inverted(mesh, image);
+  result.inverted_after = count_inverted(mesh, result.image);
+  return result;
+}
+
+UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::Matrix3d>& reference,
+                        const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed, const UntangleOptions& opt,
+                        const Preconditioner& precondition) {
+  if (reference.size() != static_cast<size_t>(tets.rows()))
+    throw InvalidInput("untangle: " + std::to_string(reference.size()) + " references for " +
+                       std::to_string(tets.rows()) + " tets");
+  TetMesh indices;  // for the index and finiteness checks only
+  indices.V = image;
+  indices.T = tets;
+  check_inputs(indices, image);
+  const Eigen::Index n = tets.rows();
+  Reference ref;
+  ref.Rinv.resize(static_cast<size_t>(n));
+  ref.weight.resize(static_cast<size_t>(n));
+  double total = 0, image_volume = 0;
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const double v = reference[static_cast<size_t>(t)].determinant() / 6;
+    if (!(v > 0)) throw InvalidInput("untangle: reference " + std::to_string(t) + " has non-positive volume");
+    total += v;
+    image_volume += edge_matrix(image, tets, t).determinant() / 6;
+  }
+  const double s = opt.normalize_volume && image_volume > 0 ? std::cbrt(image_volume / total) : 1.0;
+  for (size_t t = 0; t < static_cast<size_t>(n); ++t) {
+    ref.Rinv[t] = (s * reference[t]).inverse();
+    ref.weight[t] = s * s * s * reference[t].determinant() / 6;
+  }
+  return run(tets, ref, image, is_fixed, opt, precondition);
 }
 
 }  // namespace polyhex

@@ -35,6 +35,9 @@ struct UntangleOptions {
   double inner_tolerance = 1e-9;   ///< L-BFGS stops when a step lowers E by less (relative), or
                                    ///< when max |gradient| fell by this factor
   int lbfgs_memory = 10;        ///< L-BFGS correction pairs
+  /// Stop once this many outer iterations in a row did not lower the number of inverted tets
+  /// below its fewest so far (tets that the fixed vertices lock stay inverted whatever eps does).
+  int max_stalled_outer = 8;
   double max_seconds = 60;      ///< stop after the outer iteration that passes this (no hang on big meshes)
 };
 
@@ -70,6 +73,16 @@ struct UntangleResult {
 /// @throws InvalidInput on sizes that do not match, non-finite image, bad tets
 UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
                         const UntangleOptions& opt = {}, const Preconditioner& precondition = {});
+
+/// untangle() over any set of tets (they may overlap, as the 8 corner tets of each hex of a hex
+/// mesh do) with explicit references: reference[t] is the edge matrix (columns v1 - v0, v2 - v0,
+/// v3 - v0, positive determinant) of the shape that tet t should be a rotation of, all scaled
+/// together as opt.normalize_volume says. inverted_before/after count the tets with det J <= 0.
+/// @throws InvalidInput on sizes that do not match, indices out of range, non-finite image,
+///         references of non-positive determinant
+UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::Matrix3d>& reference,
+                        const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed, const UntangleOptions& opt = {},
+                        const Preconditioner& precondition = {});
 
 /// The energy E minimized by untangle() at `image` for a given eps (with opt.lambda,
 /// opt.reference and opt.normalize_volume), with its gradient over all vertices. The gradient is
