@@ -59,6 +59,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.padding = !args->no_padding;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
             const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
+            if (r.volume.inverted_after > 0)
+              progress.warn(std::to_string(r.volume.inverted_after) + " of " + std::to_string(r.volume.tets.T.rows()) +
+                            " image tets of the volume map stay inverted (see the hex quality report)");
             progress.stage("write");
             VolumeMesh hex = volume_mesh(r.hexes.hex);
             hex.cell_data.push_back({"scaled_jacobian", r.scaled_jacobian, false});
@@ -79,6 +82,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
                   {"hausdorff_relative", r.hausdorff_relative}, {"padding", opt.padding},
                   {"min_scaled_jacobian_extracted", r.min_scaled_jacobian_extracted},
+                  {"inverted_corners_before_untangling", r.untangling.inverted_before},
+                  {"inverted_corners_after_untangling", r.untangling.inverted_after},
                   {"smoothing_moves", r.smoothing_moves}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout},
@@ -86,6 +91,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"tetrahedralize", r.volume.seconds_tetrahedralize},
                   {"volume_map", r.volume.seconds_factorize_and_solve + r.volume.seconds_untangle},
                   {"hex_extraction", r.seconds_quantize + r.seconds_extract},
+                  {"hex_optimization", r.seconds_optimize},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             if (!args->report.empty()) write_json(args->report, report);

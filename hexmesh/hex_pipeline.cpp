@@ -30,10 +30,13 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     // The same fixed vertices as the volume map's, so that its factorization preconditions.
     std::vector<char> fixed(r.volume.tets.V.rows(), 1);
     for (int v : r.volume.harmonic->free_vertices()) fixed[v] = 0;
-    const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed, opt.volume.untangle, r.volume.harmonic->preconditioner());
-    if (u.inverted_after > 0)
+    UntangleOptions quantized = opt.volume.untangle;
+    quantized.max_stalled_outer = 3;  // tets the volume map left inverted stay so
+    const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed, quantized, r.volume.harmonic->preconditioner());
+    if (u.inverted_after > r.volume.inverted_after)
       throw MeshingError("hex extraction: " + std::to_string(u.inverted_after) +
-                         " image tets stay inverted after quantizing the polycube");
+                         " image tets stay inverted after quantizing the polycube (" +
+                         std::to_string(r.volume.inverted_after) + " before)");
     r.quantized_image = u.image;
   }
   r.seconds_quantize = seconds_since(t);
@@ -41,6 +44,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   t = std::chrono::steady_clock::now();
   r.hexes = extract_hexes(corners, domain.Q, domain.axis, r.volume.tets, r.quantized_image);
   r.min_scaled_jacobian_extracted = scaled_jacobians(r.hexes.hex).minCoeff();
+  r.seconds_extract = seconds_since(t);
+  t = std::chrono::steady_clock::now();
   // Feature vertices: on the grid's boundary where quads of different normals meet (polycube
   // edges and corners). They stay where the map put them; other boundary vertices slide.
   const Eigen::MatrixX4i B0 = hex_boundary(r.hexes.grid.H);
@@ -84,6 +89,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
+  r.seconds_optimize = seconds_since(t);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);
   const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);
@@ -107,7 +113,6 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     if (used[v]) compact.V.row(remap[v]) = boundary.V.row(v);
   compact.F = boundary.F.unaryExpr([&](int v) { return remap[v]; });
   r.hausdorff_relative = hausdorff_distance(compact, surface) / bounding_box_diagonal(surface.V);
-  r.seconds_extract = seconds_since(t);
   return r;
 }
 

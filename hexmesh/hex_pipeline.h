@@ -8,13 +8,22 @@
 
 namespace polyhex {
 
+/// The volume map options of the hex stage: up to 0.1% of the image tets may stay inverted (locked
+/// by the boundary; measured: 5 of 51,129 on Max-Planck, 10 of 81,614 on kitten); the hexes
+/// pulled back through them are untangled with the others and counted in the quality report.
+inline VolumeMapOptions lenient_volume() {
+  VolumeMapOptions v;
+  v.max_inverted_fraction = 1e-3;
+  return v;
+}
+
 struct HexPipelineOptions {
   int corner_budget = 60;  ///< --corners
   int cells = 20000;       ///< --cells: about this many hexes (ignored when size > 0)
   double size = -1;        ///< --size: hex edge length in input units
   bool align = true;
   bool padding = true;     ///< --no-padding skips the boundary layer
-  VolumeMapOptions volume; ///< tetrahedralization and untangling (--untangle-seconds)
+  VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
   int smoothing_sweeps = 30;
   double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
 };
@@ -34,6 +43,7 @@ struct HexPipelineResult {
   QualityReport quality;
   double hausdorff_relative = 0;     ///< hex boundary vs input surface, over the input's bounding-box diagonal
   double seconds_quantize = 0, seconds_extract = 0;
+  double seconds_optimize = 0;     ///< padding, untangle_hexes() and smoothing
 };
 
 /// @param surface  validated, outward, one component; `genus` its genus

@@ -7,5 +7,5 @@ add_library(polyhex_volume
   untangle.cpp
   volume_map.cpp)
 add_library(polyhex::volume ALIAS polyhex_volume)
-target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen)
+target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen TBB::tbb)
 polyhex_warnings(polyhex_volume)

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <tbb/parallel_for.h>
+
 #include "core/progress.h"
 
 #include <Eigen/LU>
@@ -80,13 +82,17 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
   return ref;
 }
 
-// E at X; adds dE/dX into *grad (#V x 3, zeroed here) when grad is given.
-double energy(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
-              Eigen::MatrixX3d* grad, double* min_det, int* nonpositive = nullptr) {
-  if (grad) grad->setZero(X.rows(), 3);
+// The terms of tets [begin, end): E, min det J, count of det J <= 0, and dE/dX into *grad.
+struct Partial {
   double E = 0, dmin = std::numeric_limits<double>::infinity();
-  int count = 0;
-  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+  int nonpositive = 0;
+  Eigen::MatrixX3d grad;
+};
+
+void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
+                Eigen::Index begin, Eigen::Index end, bool with_gradient, Partial& out) {
+  if (with_gradient) out.grad.setZero(X.rows(), 3);
+  for (Eigen::Index t = begin; t < end; ++t) {
     const Eigen::Matrix3d& Rinv = ref.Rinv[static_cast<size_t>(t)];
     const double w = ref.weight[static_cast<size_t>(t)];
     const Eigen::Matrix3d J = edge_matrix(X, T, t) * Rinv;
@@ -96,21 +102,43 @@ double energy(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::Matr
     C.row(1) = J.row(2).cross(J.row(0));
     C.row(2) = J.row(0).cross(J.row(1));
     const double D = J.row(0).dot(C.row(0));
-    dmin = std::min(dmin, D);
-    count += D <= 0;
+    out.dmin = std::min(out.dmin, D);
+    out.nonpositive += D <= 0;
     const double c = chi(D, eps);
     const double dc = c / std::sqrt(eps * eps + D * D);  // d chi / d D
     const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
     const double tr = J.squaredNorm();
     const double f = tr * c23;
     const double g = (D * D + 1) / c;
-    E += w * (f + lambda * g);
-    if (!grad) continue;
+    out.E += w * (f + lambda * g);
+    if (!with_gradient) continue;
     const double dE_dD = w * (-2.0 / 3.0 * f / c * dc + lambda * (2 * D - g * dc) / c);
     const Eigen::Matrix3d dE_dJ = (2 * w * c23) * J + dE_dD * C;
     const Eigen::Matrix3d dE_dEdges = dE_dJ * Rinv.transpose();  // J = Edges * Rinv
-    for (int k = 0; k < 3; ++k) grad->row(T(t, k + 1)) += dE_dEdges.col(k).transpose();
-    grad->row(T(t, 0)) -= dE_dEdges.rowwise().sum().transpose();
+    for (int k = 0; k < 3; ++k) out.grad.row(T(t, k + 1)) += dE_dEdges.col(k).transpose();
+    out.grad.row(T(t, 0)) -= dE_dEdges.rowwise().sum().transpose();
+  }
+}
+
+// E at X; dE/dX into *grad (#V x 3) when grad is given. The tets are cut into a fixed number of
+// blocks evaluated in parallel and summed in block order, so the result does not depend on the
+// thread count or scheduling.
+double energy(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
+              Eigen::MatrixX3d* grad, double* min_det, int* nonpositive = nullptr) {
+  constexpr Eigen::Index kBlocks = 4;
+  const Eigen::Index n = T.rows(), blocks = n >= 4096 ? kBlocks : 1;
+  std::vector<Partial> parts(static_cast<size_t>(blocks));
+  tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
+    accumulate(T, ref, X, eps, lambda, n * b / blocks, n * (b + 1) / blocks, grad != nullptr, parts[static_cast<size_t>(b)]);
+  });
+  double E = 0, dmin = std::numeric_limits<double>::infinity();
+  int count = 0;
+  if (grad) grad->setZero(X.rows(), 3);
+  for (const Partial& p : parts) {
+    E += p.E;
+    dmin = std::min(dmin, p.dmin);
+    count += p.nonpositive;
+    if (grad) *grad += p.grad;
   }
   if (min_det) *min_det = dmin;
   if (nonpositive) *nonpositive = count;

@@ -145,7 +145,7 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   map.seconds_untangle = seconds_since(t0);
   map.inverted_before = before;
   map.inverted_after = before > 0 ? count_inverted(map.tets, map.image) : 0;
-  if (map.inverted_after > 0)
+  if (map.inverted_after > opt.max_inverted_fraction * static_cast<double>(map.tets.T.rows()))
     throw MeshingError("volume map: " + std::to_string(map.inverted_after) + " of " +
                        std::to_string(map.tets.T.rows()) + " image tets remain inverted after untangling (" +
                        std::to_string(before) + " before)");

@@ -19,6 +19,10 @@ struct VolumeMapOptions {
   /// the kept surface, see tetrahedralize()).
   double max_volume = -1;
   UntangleOptions untangle;  ///< from volume/untangle.h
+  /// Image tets that may stay inverted after untangling, as a fraction of all tets; beyond it
+  /// map_volume() throws. 0 for the volume map itself (volmap); the hex stage accepts a few
+  /// (hex_pipeline()), reports them, and its hexes are checked on their own.
+  double max_inverted_fraction = 0;
 };
 
 struct VolumeMap {
@@ -45,7 +49,8 @@ struct VolumeMap {
 /// @param surface         closed, manifold, outward, without self-intersection (validated_surface())
 /// @param boundary_image  #surface.V x 3 images, a surface without self-intersection (e.g. on a polycube)
 /// @throws InvalidInput on sizes that do not match; MeshingError if TetGen fails or untangling
-///         leaves inverted tets; SolverError if the factorization fails.
+///         leaves more inverted tets than opt.max_inverted_fraction allows; SolverError if the
+///         factorization fails.
 VolumeMap map_volume(const TriMesh& surface, const Eigen::MatrixX3d& boundary_image, const VolumeMapOptions& opt = {});
 
 /// Nested surfaces: surfaces[0] outermost, the others strictly inside it (nested or side by side), each with its
