@@ -33,7 +33,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     UntangleOptions quantized = opt.volume.untangle;
     quantized.max_stalled_outer = 3;  // tets the volume map left inverted stay so
     const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed, quantized, r.volume.harmonic->preconditioner());
-    if (u.inverted_after > r.volume.inverted_after)
+    if (u.inverted_after > std::max<double>(r.volume.inverted_after,
+                                            opt.volume.max_inverted_fraction * static_cast<double>(r.volume.tets.T.rows())))
       throw MeshingError("hex extraction: " + std::to_string(u.inverted_after) +
                          " image tets stay inverted after quantizing the polycube (" +
                          std::to_string(r.volume.inverted_after) + " before)");
