@@ -216,9 +216,9 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
       // Surface vertices do not search: a step along an axis projected back can land across a
       // thin part (goathead: Hausdorff 0.09 -> 0.18).
       if (done || before >= opt.pattern_below || roles[v] == VertexRole::OnSurface) continue;
-      // A bad hex that the centroid does not help: pattern search along the axes (then back onto
-      // the surface), steps of half, a quarter and an eighth of the mean neighbour distance,
-      // keeping the best move that raises the worst hex.
+      // A bad hex that the centroid does not help: pattern search along the axes, steps of half,
+      // a quarter and an eighth of the mean neighbour distance, keeping the best move that raises
+      // the worst hex.
       double best = before;
       Eigen::RowVector3d best_position = start;
       for (double s : {0.5, 0.25, 0.125}) {

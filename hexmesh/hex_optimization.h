@@ -51,9 +51,10 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
 /// the lowest scaled Jacobian of its hexes (so an inverted hex can only get better), in sweeps.
 /// OnSurface vertices whose worst hex is below opt.surface_below move to the surface point
 /// closest to the centroid of their boundary neighbours, under the same rule, so the boundary
-/// stays on the input surface (the others stay where the map put them). A vertex whose
-/// worst hex is below opt.pattern_below and that the centroid does not help tries steps along the
-/// six axis directions (projected for OnSurface vertices) and takes the best that helps.
+/// stays on the input surface (the others stay where the map put them), never farther than half
+/// their initial neighbour distance from where they started. A free vertex whose worst hex is
+/// below opt.pattern_below and that the centroid does not help tries steps along the six axis
+/// directions and takes the best that helps.
 /// @param roles  #V
 /// @return the number of accepted moves
 int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfaceProjector* surface,
