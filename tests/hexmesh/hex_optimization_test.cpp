@@ -43,8 +43,10 @@ TEST(UntangleHexes, FoldedInteriorIsUntangledWithTheBoundaryFixed) {
   EXPECT_GT(u.inverted_before, 0);
   EXPECT_EQ(u.inverted_after, 0);
   EXPECT_GT(scaled_jacobians(grid).minCoeff(), 0.5);
-  for (size_t v = 0; v < roles.size(); ++v)
-    if (roles[v] != VertexRole::Free) ASSERT_TRUE(grid.V.row(static_cast<Eigen::Index>(v)) == before.V.row(static_cast<Eigen::Index>(v)));
+  for (size_t v = 0; v < roles.size(); ++v) {
+    if (roles[v] == VertexRole::Free) continue;
+    ASSERT_TRUE(grid.V.row(static_cast<Eigen::Index>(v)) == before.V.row(static_cast<Eigen::Index>(v))) << "vertex " << v;
+  }
 }
 
 TEST(UntangleHexes, RejectsRolesOfTheWrongSize) {
