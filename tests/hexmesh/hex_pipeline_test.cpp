@@ -70,3 +70,27 @@ TEST(HexPipeline, SphereAndExamples) {
 
 }  // namespace
 }  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+// A real genus-2 mesh through the whole pipeline: no inverted hex, the boundary on the surface.
+TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("two-torus.off"));
+  HexPipelineOptions opt;
+  opt.cells = 3000;
+  const HexPipelineResult r = hex_pipeline(s, 2, opt);
+  summary("two-torus", s, r);
+  EXPECT_EQ(r.volume.inverted_after, 0);
+  EXPECT_GT(r.quality.cells, 3000);
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.min, 0.1);
+  EXPECT_GT(r.quality.mean, 0.8);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_LT(r.hausdorff_relative, 0.01);
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace polyhex
