@@ -27,9 +27,10 @@ struct UntangleOptions {
   /// |det J| at the 10% quantile of the inverted tets.
   double initial_eps = -1;
   /// Least sigma of the eps update (the paper uses 0.1): each outer iteration shrinks eps by at
-  /// least sqrt(1 - min_sigma) while tets are inverted. Measured with the Laplacian
-  /// preconditioner (time to no inverted tet): horse at 60 corners 36.7 s with 0.1, 17.1 s with
-  /// 0.3, 15.3 s with 0.6; spot at 20 3.5 / 3.1 / 1.8 s; goathead at 20 16.7 / 7.7 / 4.9 s.
+  /// least sqrt(1 - min_sigma) while tets are inverted. Measured with the automatic initial eps
+  /// and the Laplacian preconditioner (time to no inverted tet): horse at 60 corners 36.7 s with
+  /// 0.1, 17.1 s with 0.3, 15.3 s with 0.6; spot at 20 3.5 / 3.1 / 1.8 s; goathead at 20 16.7 /
+  /// 7.7 / 4.9 s.
   double min_sigma = 0.6;
   double energy_tolerance = 1e-5;  ///< stop once fold-free and an outer iteration lowers E by less (relative)
   double inner_tolerance = 1e-9;   ///< L-BFGS stops when a step lowers E by less (relative), or
