@@ -175,7 +175,7 @@ class Tracer {
       const Vec p = d_.V.row(c).transpose();
       int best_f = -1;
       double best = std::numeric_limits<double>::infinity();
-      Eigen::Vector3d best_bary;
+      Eigen::Vector3d best_bary = Eigen::Vector3d::Constant(1.0 / 3);
       for (size_t f = 0; f < m_.F.size(); ++f) {
         const auto& t = m_.F[f];
         const Eigen::Vector3d w = closest_barycentric(p, m_.V[t[0]], m_.V[t[1]], m_.V[t[2]]);
