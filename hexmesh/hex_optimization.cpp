@@ -99,19 +99,15 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
   if (roles.size() != static_cast<size_t>(mesh.V.rows()))
     throw InvalidInput("untangle_hexes: " + std::to_string(roles.size()) + " roles for " +
                        std::to_string(mesh.V.rows()) + " vertices");
-  // The corner frames of hex_scaled_jacobian(): corner, then its neighbours along xi, eta, zeta.
-  constexpr int kCorner[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                 {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
-  constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   const Eigen::Index nh = mesh.H.rows();
   Eigen::MatrixX4i tets(8 * nh, 4);
   std::vector<Eigen::Matrix3d> reference(static_cast<size_t>(8 * nh));
   for (Eigen::Index h = 0; h < nh; ++h) {
     double length = 0;
-    for (const auto& e : kEdges) length += (mesh.V.row(mesh.H(h, e[0])) - mesh.V.row(mesh.H(h, e[1]))).norm();
+    for (const auto& e : kHexEdges) length += (mesh.V.row(mesh.H(h, e[0])) - mesh.V.row(mesh.H(h, e[1]))).norm();
     length /= 12;
     for (int c = 0; c < 8; ++c) {
-      for (int k = 0; k < 4; ++k) tets(8 * h + c, k) = mesh.H(h, kCorner[c][k]);
+      for (int k = 0; k < 4; ++k) tets(8 * h + c, k) = mesh.H(h, kHexCornerFrames[c][k]);
       reference[static_cast<size_t>(8 * h + c)] = length * Eigen::Matrix3d::Identity();
     }
   }
@@ -129,7 +125,7 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
   // is in), positive definite because every free vertex is linked to a fixed one.
   std::vector<Eigen::Triplet<double>> triplets;
   for (Eigen::Index h = 0; h < nh; ++h)
-    for (const auto& e : kEdges) {
+    for (const auto& e : kHexEdges) {
       const int a = index[static_cast<size_t>(mesh.H(h, e[0]))], b = index[static_cast<size_t>(mesh.H(h, e[1]))];
       if (a >= 0) triplets.emplace_back(a, a, 1.0);
       if (b >= 0) triplets.emplace_back(b, b, 1.0);
@@ -158,9 +154,8 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
            const SmoothingOptions& opt) {
   const auto hexes = vertex_hexes(mesh);
   std::vector<std::set<int>> neighbours(mesh.V.rows());
-  constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-    for (const auto& e : kEdges) {
+    for (const auto& e : kHexEdges) {
       const int a = mesh.H(h, e[0]), b = mesh.H(h, e[1]);
       // A surface vertex is smoothed among its surface neighbours only.
       if (roles[a] != VertexRole::OnSurface || roles[b] != VertexRole::Free) neighbours[a].insert(b);

@@ -7,10 +7,6 @@
 namespace polyhex {
 namespace {
 
-// The 8 corner frames of verdict's hex_scaled_jacobian: corner, then its neighbours along the
-// three local axes (xi, eta, zeta), so that a positive hex has positive determinants.
-constexpr int kCorner[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                               {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
 
 // Returns false when an edge is shorter than verdict's DBL_MIN threshold.
 bool normalized_det(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double& out) {
@@ -31,7 +27,7 @@ double hex_scaled_jacobian(const Eigen::Matrix<double, 8, 3>& X) {
   double sj = 0, best = DBL_MAX;
   if (!normalized_det(xi, eta, zeta, sj)) return -1.0;
   best = sj;
-  for (const auto& c : kCorner) {
+  for (const auto& c : kHexCornerFrames) {
     if (!normalized_det(p(c[1]) - p(c[0]), p(c[2]) - p(c[0]), p(c[3]) - p(c[0]), sj)) return -1.0;
     best = std::min(best, sj);
   }

@@ -7,6 +7,15 @@
 
 namespace polyhex {
 
+/// The 8 corner frames of a hex in VTK_HEXAHEDRON order, as verdict's scaled Jacobian samples
+/// them: the corner, then its neighbours along the three local axes (xi, eta, zeta), so that a
+/// positive hex has positive determinants at all of them.
+inline constexpr int kHexCornerFrames[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                               {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+/// The 12 edges of a hex in VTK_HEXAHEDRON order.
+inline constexpr int kHexEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                         {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
 /// Scaled Jacobian of one hex (VTK_HEXAHEDRON order): the minimum over the 8 corners and the
 /// centre of det[e1 e2 e3] / (|e1||e2||e3|), as verdict computes it. A hex with a zero-length
 /// edge at a sample (which verdict scores as DBL_MAX) scores -1 here. Range [-1, 1].
