@@ -44,4 +44,12 @@ Eigen::Index CholeskySolver::size() const { return impl_->n; }
 
 long CholeskySolver::factorization_count() { return g_factorizations.load(); }
 
+void CholeskySolver::solve_interleaved(Eigen::VectorXd& g) const {
+  if (g.size() != 3 * size())
+    throw SolverError("Cholesky: " + std::to_string(g.size()) + " interleaved values for order " + std::to_string(size()));
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  Eigen::Map<Rows> G(g.data(), size(), 3);
+  G = solve(G);
+}
+
 }  // namespace polyhex

@@ -18,6 +18,11 @@ class CholeskySolver {
   /// Solves A X = B for n x k right-hand sides B, all k at once. @throws SolverError on size mismatch.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
+  /// Solves A X = G in place for the three columns of G stored vertex after vertex in g (size
+  /// 3 n: x, y, z of row i at 3i..3i+2), the layout of mesh optimizers' gradients.
+  /// @throws SolverError if g.size() != 3 * size()
+  void solve_interleaved(Eigen::VectorXd& g) const;
+
   /// Order of A.
   Eigen::Index size() const;
   /// How many factorizations this process has performed (for tests that forbid factorizing twice).

@@ -137,11 +137,7 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
   Eigen::SparseMatrix<double> L(free_count, free_count);
   L.setFromTriplets(triplets.begin(), triplets.end());
   const CholeskySolver solver(L);
-  const Preconditioner precondition = [&](Eigen::VectorXd& g) {
-    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-    Eigen::Map<Rows> G(g.data(), free_count, 3);
-    G = solver.solve(G);
-  };
+  const Preconditioner precondition = [&](Eigen::VectorXd& g) { solver.solve_interleaved(g); };
   const UntangleResult r = untangle(tets, reference, mesh.V, fixed, opt, precondition);
   mesh.V = r.image;
   out.inverted_before = r.inverted_before;

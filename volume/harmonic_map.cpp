@@ -115,11 +115,7 @@ void HarmonicMap::precondition(Eigen::VectorXd& g) const {
   if (g.size() != 3 * m)
     throw InvalidInput("harmonic map: a gradient of " + std::to_string(g.size()) + " values for " +
                        std::to_string(m) + " free vertices");
-  if (!solver_) return;
-  // Row-major #free x 3 view of g: vertex i's coordinates are contiguous.
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  Eigen::Map<Rows> G(g.data(), m, 3);
-  G = solver_->solve(G);
+  if (solver_) solver_->solve_interleaved(g);
 }
 
 Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,

@@ -38,6 +38,20 @@ TEST(CholeskySolver, SolvesSeveralRightHandSidesWithOneFactorization) {
   EXPECT_EQ(solver.size(), A.rows());
 }
 
+TEST(CholeskySolver, InterleavedSolveMatchesTheColumnSolve) {
+  const auto A = grid_laplacian(20);
+  const CholeskySolver solver(A);
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Random(A.rows(), 3);
+  const Eigen::MatrixXd B = A * X;
+  Eigen::VectorXd g(3 * A.rows());  // x, y, z of row i at 3i..3i+2
+  for (Eigen::Index i = 0; i < A.rows(); ++i) g.segment<3>(3 * i) = B.row(i).transpose();
+  solver.solve_interleaved(g);
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    ASSERT_LT((g.segment<3>(3 * i) - X.row(i).transpose()).cwiseAbs().maxCoeff(), 1e-10) << "row " << i;
+  Eigen::VectorXd wrong(3 * A.rows() - 1);
+  EXPECT_THROW(solver.solve_interleaved(wrong), SolverError);
+}
+
 TEST(CholeskySolver, RejectsIndefiniteAndMismatchedInput) {
   Eigen::SparseMatrix<double> A(2, 2);
   A.insert(0, 0) = 1;
