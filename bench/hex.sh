@@ -5,12 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . bench/lib.sh
-BIN=${POLYHEX:-build/apps/polyhex}
-SHARED=${POLYHEX_SHARED_DIR:-../shared}
 OUT=${1:-bench/hex.md}
 CELLS=${2:-10000}
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
 rows=()
 models=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
 for name in $models; do

@@ -1,5 +1,12 @@
-# Shared by the benchmark scripts: run a command under GNU time -v and read its wall time and
-# peak memory.  Usage: timed OUTFILE ERRFILE command...; then $WALL (s), $RSS (MB), $STATUS.
+# Shared by the benchmark scripts (sourced from the repository root): the binary $BIN, the shared
+# folder $SHARED, a scratch directory $TMP removed on exit, and timed: run a command under GNU
+# time -v and read its wall time and peak memory.
+#   Usage: timed OUTFILE ERRFILE command...; then $WALL (s), $RSS (MB), $STATUS.
+BIN=${POLYHEX:-build/apps/polyhex}
+SHARED=${POLYHEX_SHARED_DIR:-../shared}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
 timed() {
   local out=$1 err=$2
   shift 2

@@ -5,11 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . bench/lib.sh
-BIN=${POLYHEX:-build/apps/polyhex}
-SHARED=${POLYHEX_SHARED_DIR:-../shared}
 OUT=${1:-bench/polycube.md}
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
 rows=()
 for m in "$SHARED"/meshes/*.obj "$SHARED"/meshes/*.off; do
   name=$(basename "$m")

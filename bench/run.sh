@@ -6,11 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . bench/lib.sh
-BIN=${POLYHEX:-build/apps/polyhex}
-SHARED=${POLYHEX_SHARED_DIR:-../shared}
 OUT=${1:-bench/results.md}
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
 [ -x "$BIN" ] || { echo "build first: bash scripts/build.sh" >&2; exit 2; }
 [ -x /usr/bin/time ] || { echo "needs GNU time (apt-get install time)" >&2; exit 2; }
 
