@@ -43,4 +43,9 @@ double surface_area(const TriMesh& mesh);
 /// Length of the diagonal of the axis-aligned bounding box of V (0 for no vertex).
 double bounding_box_diagonal(const Eigen::MatrixX3d& V);
 
+/// Closest point of triangle abc to p, as barycentric coordinates (Ericson, Real-Time Collision
+/// Detection 5.1.5).
+Eigen::Vector3d closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c);
+
 }  // namespace polyhex

@@ -113,37 +113,6 @@ class EditableMesh {
   std::unordered_map<uint64_t, int> half_;
 };
 
-// Closest point of triangle abc to p, as barycentric coordinates (Ericson, Real-Time Collision Detection 5.1.5).
-Eigen::Vector3d closest_barycentric(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
-  const Vec ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  const Vec bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  const Vec cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  const double v = vb * denom, w = vc * denom;
-  return {1 - v - w, v, w};
-}
-
 class Tracer {
  public:
   Tracer(const TriMesh& surface, const PolycubeDomain& d, unsigned seed) : m_(surface), d_(d), seed_(seed) {}
@@ -171,12 +140,22 @@ class Tracer {
   void insert_corners() {
     const int nc = static_cast<int>(d_.V.rows());
     corner_of_.assign(m_.V.size(), -1);
+    // Bounding spheres of the triangles: most are too far to need the exact closest point.
+    std::vector<Vec> centre(m_.F.size());
+    std::vector<double> radius(m_.F.size());
+    for (size_t f = 0; f < m_.F.size(); ++f) {
+      const auto& t = m_.F[f];
+      centre[f] = (m_.V[t[0]] + m_.V[t[1]] + m_.V[t[2]]) / 3;
+      radius[f] = std::max({(m_.V[t[0]] - centre[f]).norm(), (m_.V[t[1]] - centre[f]).norm(), (m_.V[t[2]] - centre[f]).norm()});
+    }
     for (int c = 0; c < nc; ++c) {
       const Vec p = d_.V.row(c).transpose();
       int best_f = -1;
       double best = std::numeric_limits<double>::infinity();
       Eigen::Vector3d best_bary = Eigen::Vector3d::Constant(1.0 / 3);
       for (size_t f = 0; f < m_.F.size(); ++f) {
+        const double lower = std::max(0.0, (p - centre[f]).norm() - radius[f]);
+        if (lower * lower > best) continue;
         const auto& t = m_.F[f];
         const Eigen::Vector3d w = closest_barycentric(p, m_.V[t[0]], m_.V[t[1]], m_.V[t[2]]);
         const double dist = (w[0] * m_.V[t[0]] + w[1] * m_.V[t[1]] + w[2] * m_.V[t[2]] - p).squaredNorm();

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <functional>
 
+#include "core/objective.h"
+
 namespace polyhex {
 
 struct LbfgsOptions {
@@ -16,10 +18,6 @@ struct LbfgsOptions {
   double c2 = 0.9;             ///< curvature (strong Wolfe) constant, c1 < c2 < 1
   int max_evaluations_per_search = 40;  ///< line search gives up after this many evaluations
 };
-
-/// Value of the objective at x; writes its gradient (same size as x) into `grad`. Values may be
-/// +infinity or NaN outside the domain; the line search then backtracks.
-using Objective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd& grad)>;
 
 struct LbfgsResult {
   Eigen::VectorXd x;     ///< the best point found (f finite there when f(x0) is)
