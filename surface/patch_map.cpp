@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <unordered_map>
@@ -27,9 +28,31 @@ bool folded(const Eigen::MatrixX3d& U, const Eigen::MatrixX3i& F, const std::vec
   return false;
 }
 
+uint64_t mix(uint64_t h, uint64_t v) {  // splitmix64 finalizer over h ^ v
+  uint64_t z = h ^ (v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+uint64_t bits(double x) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
 }  // namespace
 
-PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d) {
+const PatchMapCache::Entry* PatchMapCache::find(uint64_t key) const {
+  const auto it = entries_.find(key);
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+void PatchMapCache::insert(uint64_t key, Entry entry) {
+  if (entries_.size() >= 20000) entries_.clear();  // a bound on memory; the recent patches come back soon
+  entries_[key] = std::move(entry);
+}
+
+PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d, PatchMapCache* cache) {
   const TriMesh& m = layout.mesh;
   const Eigen::Index nv = m.V.rows();
   PatchMapResult out;
@@ -47,6 +70,7 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d)
       fixed[p[i]] = 1;
     }
   }
+  out.cotangent.assign(static_cast<size_t>(d.Q.rows()), 1);
   std::vector<std::vector<int>> tris(d.Q.rows());
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) tris[layout.face_patch[f]].push_back(static_cast<int>(f));
   for (Eigen::Index q = 0; q < d.Q.rows(); ++q) {
@@ -58,6 +82,26 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d)
         if (!fixed[v] && local.emplace(v, static_cast<int>(interior.size())).second) interior.push_back(v);
       }
     if (interior.empty()) continue;
+    uint64_t key = mix(static_cast<uint64_t>(q), tris[q].size());
+    if (cache) {
+      for (int t : tris[q])
+        for (int k = 0; k < 3; ++k) {
+          const int v = m.F(t, k);
+          for (int c = 0; c < 3; ++c) key = mix(key, bits(m.V(v, c)));
+          if (fixed[v])
+            for (int c = 0; c < 3; ++c) key = mix(key, bits(out.U(v, c)));
+        }
+      if (const PatchMapCache::Entry* hit = cache->find(key)) {
+        ++cache->hits;
+        for (size_t i = 0; i < interior.size(); ++i) out.U.row(interior[i]) = hit->interior.row(static_cast<Eigen::Index>(i));
+        out.positive_weight_patches += hit->positive_weights;
+        out.reweighted_patches += hit->reweighted;
+        out.cotangent[q] = !hit->positive_weights && !hit->reweighted;
+        continue;
+      }
+      ++cache->misses;
+    }
+    const int positive_before = out.positive_weight_patches, reweighted_before = out.reweighted_patches;
     const Eigen::Vector3d normal = label_normal(d.axis[q]);
     const int plane_axis = label_axis(d.axis[q]);
     const double plane = d.V(d.Q(q, 0), plane_axis);
@@ -161,6 +205,15 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d)
         }
         worst = next;
       }
+    }
+    out.cotangent[q] = out.positive_weight_patches == positive_before && out.reweighted_patches == reweighted_before;
+    if (cache) {
+      PatchMapCache::Entry entry;
+      entry.interior.resize(static_cast<Eigen::Index>(interior.size()), 3);
+      for (size_t i = 0; i < interior.size(); ++i) entry.interior.row(static_cast<Eigen::Index>(i)) = out.U.row(interior[i]);
+      entry.positive_weights = out.positive_weight_patches > positive_before;
+      entry.reweighted = out.reweighted_patches > reweighted_before;
+      cache->insert(key, std::move(entry));
     }
   }
   return out;
