@@ -29,6 +29,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     int corners = 60, cells = 20000;
     double size = -1;
     double untangle_seconds = UntangleOptions{}.max_seconds;
+    double alpha = 1.0;
+    int optimize_rounds = HexPipelineOptions{}.optimize_rounds;
     bool no_align = false, no_padding = false;
   };
   auto args = std::make_shared<Args>();
@@ -41,6 +43,11 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--report", args->report, "write the report (JSON) here");
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
+  sub->add_option("--alpha", args->alpha, "weight of the area term of the surface map's optimization")->capture_default_str();
+  sub->add_option("--optimize-rounds", args->optimize_rounds,
+                  "rounds of Algorithm 1 on the surface map (0: the initial map; see bench/hex.md)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-padding", args->no_padding, "no padding layer along the boundary");
   sub->add_option("--untangle-seconds", args->untangle_seconds, "time budget of the volume map's untangling; past it, exit 3")
       ->capture_default_str()
@@ -57,6 +64,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.size = args->size;
             opt.align = !args->no_align;
             opt.padding = !args->no_padding;
+            opt.alpha = args->alpha;
+            opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
             const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
             if (r.volume.inverted_after > 0)
@@ -86,8 +95,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"inverted_corners_after_untangling", r.untangling.inverted_after},
                   {"smoothing_moves", r.smoothing_moves}}},
                 {"timings_s",
-                 {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout},
-                  {"map_optimization", r.surface.seconds_map},
+                 {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
+                  {"domain_optimization", r.surface.seconds_domain_optimization},
+                  {"map_optimization", r.surface.seconds_corner_optimization},
                   {"tetrahedralize", r.volume.seconds_tetrahedralize},
                   {"volume_map", r.volume.seconds_factorize_and_solve + r.volume.seconds_untangle},
                   {"hex_extraction", r.seconds_quantize + r.seconds_extract},

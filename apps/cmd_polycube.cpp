@@ -14,7 +14,8 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   struct Args {
     std::string path, dir;
     int corners = 60;
-    double alpha = 1.0;
+    double alpha = 1.0, optimize_seconds = PolycubeMapOptions{}.max_seconds;
+    int optimize_rounds = PolycubeMapOptions{}.max_iterations;
     bool no_optimize = false, no_align = false;
   };
   auto args = std::make_shared<Args>();
@@ -22,11 +23,16 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("-o,--output", args->dir, "output directory (created if missing)")->required();
   sub->add_option("--corners", args->corners, "corner budget")->capture_default_str()->check(CLI::Range(8, 100000));
   sub->add_option("--alpha", args->alpha, "weight of the area term of the domain optimization")->capture_default_str();
+  sub->add_option("--optimize-rounds", args->optimize_rounds, "rounds of domain and corner optimization at most")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--optimize-seconds", args->optimize_seconds,
+                  "safety cap on the corner optimization's time (rounds and evaluations decide otherwise)")
+      ->capture_default_str();
   sub->add_flag("--no-optimize", args->no_optimize, "skip the optimization (Algorithm 1)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   sub->footer(
-      "Writes DIR/domain.vtp, DIR/surface_map.vtp and DIR/report.json (CONTRACT.md).\n"
-      "The optimization of the thesis's Algorithm 1 is not implemented yet: the final map is the initial one.");
+      "Writes DIR/domain.vtp, DIR/surface_map.vtp and DIR/report.json (CONTRACT.md).");
   return {sub, [args, &g] {
             Progress progress(g.quiet);
             const ValidatedInput in = read_validated(args->path, progress);
@@ -35,6 +41,10 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
             PolycubeMapOptions opt;
             opt.corner_budget = args->corners;
             opt.align = !args->no_align;
+            opt.optimize = !args->no_optimize;
+            opt.alpha = args->alpha;
+            opt.max_seconds = args->optimize_seconds;
+            opt.max_iterations = args->optimize_rounds;
             const PolycubeMap m = polycube_map(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             ensure_directory(args->dir);
@@ -46,6 +56,8 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
                 {"polycube", polycube_json(m, args->corners)},
                 {"surface_map", surface_map_json(m, in.report.vertices)},
                 {"timings_s", {{"polycube", m.seconds_domain}, {"layout", m.seconds_layout}, {"surface_map", m.seconds_map},
+                               {"domain_optimization", m.seconds_domain_optimization},
+                               {"map_optimization", m.seconds_corner_optimization},
                                {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             report["polycube"]["aligned"] = opt.align;

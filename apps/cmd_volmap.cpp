@@ -75,11 +75,14 @@ struct TargetMap {
   double seconds = 0;
 };
 
-TargetMap map_onto_target(const TriMesh& surface, int genus, const Target& target, const std::string& path) {
+TargetMap map_onto_target(const TriMesh& surface, int genus, const Target& target, const std::string& path,
+                          int optimize_rounds) {
   if (target.kind != TargetKind::Polycube && genus != 0)
     throw InvalidInput(path + ": has genus " + std::to_string(genus) + "; targets cube and sphere need genus 0");
   PolycubeMapOptions opt;
   opt.corner_budget = target.corners;
+  opt.optimize = optimize_rounds > 0;
+  opt.max_iterations = optimize_rounds;
   const PolycubeMap m = polycube_map(surface, genus, opt);
   TargetMap t;
   t.surface = m.surface;
@@ -245,7 +248,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
   struct Args {
     std::vector<std::string> surfaces, targets;
     std::string out, report;
-    int morph = 0, corners = 60;
+    int morph = 0, corners = 60, optimize_rounds = 0;
     double max_volume = -1;
     double untangle_seconds = UntangleOptions{}.max_seconds;
   };
@@ -263,6 +266,11 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--corners", args->corners, "corner budget of polycube targets given without :N")
       ->capture_default_str()
       ->check(CLI::Range(8, 100000));
+  sub->add_option("--optimize-rounds", args->optimize_rounds,
+                  "rounds of Algorithm 1 on the maps onto polycube targets (0: the initial map; on the nested head one\n"
+                  "round left 7 image tets inverted that the initial map does not)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--report", args->report, "JSON report of the run");
   sub->add_option("--max-volume", args->max_volume,
                   "TetGen volume bound; default: the regular tet of three mean surface edge lengths");
@@ -289,7 +297,8 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
             std::vector<TargetMap> maps;
             for (size_t i = 0; i < k; ++i) {
               progress.stage("target " + std::to_string(i + 1) + " (" + args->targets[i] + ")");
-              maps.push_back(map_onto_target(inputs[i].surface, inputs[i].report.genus[0], targets[i], args->surfaces[i]));
+              maps.push_back(map_onto_target(inputs[i].surface, inputs[i].report.genus[0], targets[i], args->surfaces[i],
+                                               args->optimize_rounds));
             }
             progress.stage("nesting");
             std::vector<TriMesh> surfaces;

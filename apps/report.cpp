@@ -73,14 +73,29 @@ nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
 }
 
 nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {
-  const nlohmann::json distortion = {{"angle_distortion", m.distortion.angle}, {"area_distortion", m.distortion.area}};
-  // The optimization (Algorithm 1) is not implemented: the final map is the initial one.
-  return {{"initial", distortion},
-          {"final", distortion},
+  auto distortion = [](const Distortion& d) {
+    return nlohmann::json{{"angle_distortion", d.angle}, {"area_distortion", d.area}};
+  };
+  const auto& c = m.corner_stats;
+  return {{"initial", distortion(m.initial)},
+          {"final", distortion(m.distortion)},
           {"flipped_triangles", m.flipped},
           {"degenerate_images", m.degenerate},
-          {"iterations", 0},
-          {"optimized", false},
+          {"optimized", m.optimized},
+          {"iterations", m.iterations},
+          {"energy", {{"initial", m.energy_initial}, {"final", m.energy_final}}},
+          {"domain_steps", m.domain_steps},
+          {"corner_steps", m.corner_steps},
+          {"smoothed", m.smoothed},
+          {"before_smoothing", {{"angle_distortion", m.angle_before_smoothing}, {"area_distortion", m.area_before_smoothing}}},
+          {"corner_optimization",
+           {{"variables", c.variables},
+            {"evaluations", c.evaluations},
+            {"failed_evaluations", c.failed_evaluations},
+            {"patches_solved", c.patches_solved},
+            {"patches_reused", c.patches_reused},
+            {"seconds_per_evaluation", c.seconds_per_evaluation},
+            {"seconds_from_scratch_map", c.seconds_from_scratch}}},
           {"vertices", m.surface.V.rows()},
           {"added_vertices", m.surface.V.rows() - input_vertices}};
 }

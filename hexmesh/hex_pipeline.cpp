@@ -16,6 +16,9 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   PolycubeMapOptions map_opt;
   map_opt.corner_budget = opt.corner_budget;
   map_opt.align = opt.align;
+  map_opt.optimize = opt.optimize_rounds > 0;
+  map_opt.alpha = opt.alpha;
+  map_opt.max_iterations = opt.optimize_rounds;
   r.surface = polycube_map(surface, genus, map_opt);
   r.volume = map_volume(r.surface.surface, r.surface.U, opt.volume);
 

@@ -22,6 +22,8 @@ struct HexPipelineOptions {
   int cells = 20000;       ///< --cells: about this many hexes (ignored when size > 0)
   double size = -1;        ///< --size: hex edge length in input units
   bool align = true;
+  int optimize_rounds = 0;           ///< rounds of Algorithm 1 on the surface map (--optimize-rounds; 0: the initial map)
+  double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer
   VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
   int smoothing_sweeps = 30;

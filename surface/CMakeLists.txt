@@ -5,6 +5,12 @@ add_library(polyhex_surface
   polycube_seed.cpp
   surface_layout.cpp
   patch_map.cpp
+  map_energy.cpp
+  projected_gradient.cpp
+  domain_optimization.cpp
+  derivative_free.cpp
+  corner_optimization.cpp
+  map_smoothing.cpp
   polycube_map.cpp)
 add_library(polyhex::surface ALIAS polyhex_surface)
 target_link_libraries(polyhex_surface PUBLIC polyhex::io

@@ -6,6 +6,14 @@
 #include "core/progress.h"
 
 namespace polyhex {
+namespace {
+
+bool valid(const SurfaceLayout& layout, const PolycubeDomain& d, const PatchMapResult& maps) {
+  return flipped_triangles(layout, d, maps.U) == 0 && degenerate_images(layout.mesh.F, maps.U) == 0;
+}
+
+}  // namespace
+
 PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOptions& opt) {
   PolycubeMap out;
   auto t = std::chrono::steady_clock::now();
@@ -18,24 +26,129 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   t = std::chrono::steady_clock::now();
   const Frame& frame = out.seed.frame;
   const TriMesh local{frame.to_local(surface.V), surface.F};
-  out.layout = trace_layout(local, out.seed.domain);
+  PolycubeDomain domain = out.seed.domain;
+  out.layout = trace_layout(local, domain);
   out.seconds_layout = seconds_since(t);
 
   t = std::chrono::steady_clock::now();
-  const PatchMapResult maps = map_patches(out.layout, out.seed.domain);
+  PatchMapResult maps = map_patches(out.layout, domain);
+  out.seconds_map = seconds_since(t);
   // Output coordinates: the domain keeps the input's centre and scale but stays axis-aligned, so
   // its facets face along +-X, +-Y, +-Z as the axis labels say.
   auto to_output = [&](const Eigen::MatrixX3d& X) {
     return Eigen::MatrixX3d((X * frame.scale).rowwise() + frame.center.transpose());
   };
-  out.domain_V = to_output(out.seed.domain.V);
+  auto distortion = [&](const SurfaceLayout& layout, const Eigen::MatrixX3d& U) {
+    TriMesh s{frame.to_world(layout.mesh.V), layout.mesh.F};
+    s.V.topRows(surface.V.rows()) = surface.V;
+    return map_distortion(s, to_output(U));
+  };
+
+  // Algorithm 1: alternate domain and corner optimization while the energy falls and the domain moves.
+  const int facets = static_cast<int>(domain.Q.rows());
+  MapEnergy energy = map_energy(out.layout, facets, maps.U);
+  out.energy_initial = out.energy_final = energy.total(opt.alpha);
+  out.energies.push_back(out.energy_final);
+  out.initial = distortion(out.layout, maps.U);
+  out.initial.per_triangle_angle.resize(0);
+  out.initial.per_triangle_area.resize(0);
+  if (opt.optimize && valid(out.layout, domain, maps)) {
+    out.optimized = true;
+    Eigen::MatrixX3d corner_points(domain.V.rows(), 3);
+    for (Eigen::Index c = 0; c < domain.V.rows(); ++c) corner_points.row(c) = out.layout.mesh.V.row(out.layout.corner_vertex[c]);
+    DomainOptimizationOptions dopt;
+    dopt.alpha = opt.alpha;
+    CornerOptimizationOptions copt = opt.corners;
+    Distortion current = out.initial;
+    copt.alpha = opt.alpha;
+    const auto started = std::chrono::steady_clock::now();
+    for (int it = 0; it < opt.max_iterations; ++it) {
+      ++out.iterations;
+      double change = 0;
+      const DomainOptimization step = optimize_domain(domain, energy, dopt);
+      out.seconds_domain_optimization += step.seconds;
+      // The thesis's energy is not the contract's distortion: a step that lowers E may still raise
+      // the angle or the area distortion. Take the longest of the step, its half, quarter and
+      // eighth that lowers E and neither distortion.
+      for (double fraction = 1; step.energy_after < step.energy_before && fraction >= 0.125; fraction /= 2) {
+        PolycubeDomain rescaled = domain;
+        rescaled.V = domain.V + fraction * (step.V - domain.V);
+        PatchMapResult m = map_patches(out.layout, rescaled);
+        const MapEnergy e = map_energy(out.layout, facets, m.U);
+        if (!valid(out.layout, rescaled, m) || !(e.total(opt.alpha) < out.energy_final)) continue;
+        const Distortion dist = distortion(out.layout, m.U);
+        if (dist.angle > current.angle || dist.area > current.area) continue;
+        domain = std::move(rescaled);
+        maps = std::move(m);
+        energy = e;
+        current = dist;
+        out.energy_final = e.total(opt.alpha);
+        change = fraction * step.max_change;
+        ++out.domain_steps;
+        out.energies.push_back(out.energy_final);
+        break;
+      }
+      const double left = opt.max_seconds - seconds_since(started);
+      if (opt.optimize_corners && left > 0) {
+        copt.max_seconds = std::min(opt.corners.max_seconds, left);
+        CornerOptimization c = optimize_corners(local, domain, corner_points, out.energy_final, current, copt);
+        out.seconds_corner_optimization += c.stats.seconds;
+        auto& s = out.corner_stats;
+        s.variables = c.stats.variables;
+        s.evaluations += c.stats.evaluations;
+        s.failed_evaluations += c.stats.failed_evaluations;
+        s.patches_solved += c.stats.patches_solved;
+        s.patches_reused += c.stats.patches_reused;
+        s.seconds += c.stats.seconds;
+        s.seconds_from_scratch = c.stats.seconds_from_scratch;
+        s.seconds_per_evaluation = s.seconds / std::max(1, s.evaluations);
+        const Distortion dist = c.improved ? distortion(c.layout, c.maps.U) : current;
+        if (c.improved && dist.angle <= current.angle && dist.area <= current.area) {
+          current = dist;
+          out.layout = std::move(c.layout);
+          maps = std::move(c.maps);
+          corner_points = c.corner_points;
+          energy = map_energy(out.layout, facets, maps.U);
+          out.energy_final = energy.total(opt.alpha);
+          ++out.corner_steps;
+          out.energies.push_back(out.energy_final);
+          change = std::max(change, opt.tolerance * 2);  // the domain is worth re-optimizing
+        }
+      }
+      if (change <= opt.tolerance) break;
+    }
+    out.angle_before_smoothing = current.angle;
+    out.area_before_smoothing = current.area;
+    if (opt.smooth) {
+      // Smoothing trades area distortion for angle distortion (harmonic maps do not see area):
+      // take the blend of the smoothed and the current map, by 1, 1/2, 1/4 or 1/8, that flips
+      // nothing and has the lowest angle distortion, below the current one, with the area
+      // distortion still at most the initial map's.
+      const MapSmoothing smoothed = smooth_across_edges(out.layout, domain, maps.U, maps.cotangent);
+      Eigen::MatrixX3d best;
+      for (double t = 1; t >= 0.125 && smoothed.flipped == 0; t /= 2) {
+        const Eigen::MatrixX3d U = (1 - t) * maps.U + t * smoothed.U;
+        if (flipped_triangles(out.layout, domain, U) > 0 || degenerate_images(out.layout.mesh.F, U) > 0) continue;
+        const Distortion dist = distortion(out.layout, U);
+        if (dist.angle < current.angle && dist.area <= out.initial.area) {
+          best = U;
+          current = dist;
+        }
+      }
+      if (best.size() > 0) {
+        maps.U = best;
+        out.smoothed = true;
+      }
+    }
+  }
+
+  out.domain_V = to_output(domain.V);
   out.U = to_output(maps.U);
   out.surface.F = out.layout.mesh.F;
   out.surface.V = frame.to_world(out.layout.mesh.V);
   out.surface.V.topRows(surface.V.rows()) = surface.V;  // the input vertices exactly as given
-  out.flipped = flipped_triangles(out.layout, out.seed.domain, maps.U);
+  out.flipped = flipped_triangles(out.layout, domain, maps.U);
   out.distortion = map_distortion(out.surface, out.U);
-  out.seconds_map = seconds_since(t);
   out.degenerate = degenerate_images(out.surface.F, out.U);
   if (out.flipped) throw MeshingError("polycube map: " + std::to_string(out.flipped) + " flipped triangles");
   if (out.degenerate)

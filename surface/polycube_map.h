@@ -1,6 +1,12 @@
 #pragma once
-// The surface stage end to end: polycube domain under a corner budget and the map f: S -> P.
+// The surface stage end to end: polycube domain under a corner budget, the map f: S -> P, and its
+// optimization (the thesis's Algorithm 1).
+#include <vector>
+
 #include "core/mesh.h"
+#include "surface/corner_optimization.h"
+#include "surface/domain_optimization.h"
+#include "surface/map_smoothing.h"
 #include "surface/patch_map.h"
 #include "surface/polycube_seed.h"
 #include "surface/surface_layout.h"
@@ -10,18 +16,37 @@ namespace polyhex {
 struct PolycubeMapOptions {
   int corner_budget = 60;  ///< --corners
   bool align = true;       ///< rotate to principal axes before voxelizing (--no-align)
+  bool optimize = true;    ///< run Algorithm 1 (--no-optimize skips it)
+  double alpha = 1.0;      ///< weight of the area term (--alpha)
+  int max_iterations = 4;  ///< rounds of domain and corner optimization at most (--optimize-rounds)
+  double tolerance = 1e-3; ///< stop when no segment of the domain changes by more than this fraction
+  bool optimize_corners = true;
+  bool smooth = true;      ///< smooth across patch boundaries after the rounds (smooth_across_edges)
+  double max_seconds = 300; ///< safety cap: no corner optimization starts or goes on past it (--optimize-seconds)
+  CornerOptimizationOptions corners;
 };
 
 struct PolycubeMap {
-  PolycubeSeed seed;       ///< the domain in the normalized frame
+  PolycubeSeed seed;       ///< the initial domain in the normalized frame (its connectivity is the final one's)
   SurfaceLayout layout;    ///< the layout on the normalized surface
   TriMesh surface;         ///< the layout's mesh in input coordinates: input vertices first, unmoved
-  Eigen::MatrixX3d domain_V;  ///< the domain's corners in output coordinates (axis-aligned; input scale and centre)
+  Eigen::MatrixX3d domain_V;  ///< the final domain's corners in output coordinates (axis-aligned; input scale and centre)
   Eigen::MatrixX3d U;      ///< #surface.V images on the domain, output coordinates
-  Distortion distortion;   ///< of the map, per CONTRACT.md
+  Distortion distortion;   ///< of the final map, per CONTRACT.md
+  Distortion initial;      ///< of the map before the optimization (per-triangle values left empty)
   int flipped = 0;         ///< triangles whose image faces against its facet's axis
   int degenerate = 0;      ///< triangles whose image area is (numerically) zero
+  // Algorithm 1
+  bool optimized = false;
+  int iterations = 0;          ///< rounds run
+  double energy_initial = 0, energy_final = 0;  ///< equation 3.8 (normalized frame)
+  std::vector<double> energies;                 ///< equation 3.8 initially and after every accepted step
+  int domain_steps = 0, corner_steps = 0;       ///< accepted domain and corner optimizations
+  CornerOptimizationStats corner_stats;         ///< summed over the rounds
+  bool smoothed = false;                        ///< the smoothing was applied (it lowered the distortion)
+  double angle_before_smoothing = 0, area_before_smoothing = 0;
   double seconds_domain = 0, seconds_layout = 0, seconds_map = 0;
+  double seconds_domain_optimization = 0, seconds_corner_optimization = 0;
 };
 
 /// @param surface  a validated, outward, closed surface of one component

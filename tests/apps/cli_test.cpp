@@ -160,8 +160,13 @@ TEST(CliPolycube, WritesTheContractFilesForASphere) {
   EXPECT_EQ(j["polycube"]["genus"], 0);
   EXPECT_EQ(j["input"]["genus"], 0);
   EXPECT_EQ(j["surface_map"]["flipped_triangles"], 0);
-  EXPECT_EQ(j["surface_map"]["final"], j["surface_map"]["initial"]);
-  EXPECT_GE(j["surface_map"]["initial"]["angle_distortion"].get<double>(), 1.0);
+  // Algorithm 1 ran and lowered the angle distortion without raising the area distortion.
+  EXPECT_TRUE(j["surface_map"]["optimized"].get<bool>());
+  EXPECT_LT(j["surface_map"]["final"]["angle_distortion"].get<double>(),
+            j["surface_map"]["initial"]["angle_distortion"].get<double>());
+  EXPECT_LE(j["surface_map"]["final"]["area_distortion"].get<double>(),
+            j["surface_map"]["initial"]["area_distortion"].get<double>());
+  EXPECT_GE(j["surface_map"]["final"]["angle_distortion"].get<double>(), 1.0);
   // The independent check reads the files with VTK, if Debian's python3-vtk9 is there.
   const std::string check = test::shared_dir() + "/checks/mapcheck.py";
   if (fs::exists(check) && std::system("/usr/bin/python3 -c 'import vtk' 2>/dev/null") == 0) {

@@ -48,10 +48,24 @@ void expect_valid_map(const std::string& name, const TriMesh& input, const Polyc
             << ", area " << m.distortion.area << ", " << m.seconds_domain + m.seconds_layout + m.seconds_map << " s\n";
 }
 
+// The initial map only (Algorithm 1 has its own tests below), or optimized for `seconds`.
+PolycubeMapOptions initial_map(int budget) {
+  PolycubeMapOptions opt;
+  opt.corner_budget = budget;
+  opt.optimize = false;
+  return opt;
+}
+PolycubeMapOptions optimized_map(int budget, int rounds) {
+  PolycubeMapOptions opt;
+  opt.corner_budget = budget;
+  opt.max_iterations = rounds;
+  return opt;
+}
+
 TEST(PolycubeMap, BoxMapsOntoItselfWithDistortionOne) {
   // A box is its own polycube; the map is the identity up to scale.
   const TriMesh cube = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 1));
-  const PolycubeMap m = polycube_map(cube, 0, {8});
+  const PolycubeMap m = polycube_map(cube, 0, optimized_map(8, 1));
   expect_valid_map("box", cube, m);
   EXPECT_EQ(m.seed.domain.V.rows(), 8);
   EXPECT_NEAR(m.distortion.angle, 1.0, 1e-9);
@@ -60,7 +74,7 @@ TEST(PolycubeMap, BoxMapsOntoItselfWithDistortionOne) {
 
 TEST(PolycubeMap, SphereMapsOntoACube) {
   const TriMesh s = test::sphere_surface(4);
-  const PolycubeMap m = polycube_map(s, 0, {8});
+  const PolycubeMap m = polycube_map(s, 0, optimized_map(8, 1));
   EXPECT_EQ(m.seed.domain.V.rows(), 8);
   expect_valid_map("sphere", s, m);
 }
@@ -69,7 +83,7 @@ TEST(PolycubeMap, Examples) {
   for (const auto& [name, budget] : {std::pair{"lblock", 20}, std::pair{"torus", 60}}) {
     const TriMesh s = make_example(name, {48});
     const int genus = std::string(name) == "torus" ? 1 : 0;
-    const PolycubeMap m = polycube_map(s, genus, {budget});
+    const PolycubeMap m = polycube_map(s, genus, initial_map(budget));
     expect_valid_map(name, s, m);
   }
 }
@@ -88,7 +102,7 @@ TEST(PolycubeMap, RealMeshesAtBudgets) {
     for (int budget : {8, 20, 60}) {
       if (budget == 8 && genus > 0) continue;
       try {
-        const PolycubeMap m = polycube_map(s, genus, {budget});
+        const PolycubeMap m = polycube_map(s, genus, initial_map(budget));
         expect_valid_map(std::string(name) + " at " + std::to_string(budget), s, m);
         EXPECT_LE(m.seed.domain.V.rows(), budget);
         EXPECT_EQ(m.seed.domain.genus, genus);
@@ -103,6 +117,28 @@ TEST(PolycubeMap, RealMeshesAtBudgets) {
     }
   }
   EXPECT_GE(maps, 24);  // measured: all 21 genus-0 cases, kitten, rockerarm and two-torus at 60
+}
+
+// Algorithm 1: every accepted step lowers the energy, neither distortion rises, the angle
+// distortion falls, and every invariant of the initial map still holds.
+TEST(PolycubeMap, OptimizationLowersEnergyAndDistortionAndKeepsTheMapValid) {
+  POLYHEX_REQUIRE_SHARED();
+  for (const auto& [name, budget] : {std::pair{"max-planck.obj", 8}, std::pair{"spot.obj", 20}}) {
+    SCOPED_TRACE(name);
+    const TriMesh s = read_surface(test::shared_mesh(name));
+    const PolycubeMap m = polycube_map(s, 0, optimized_map(budget, 2));
+    expect_valid_map(std::string(name) + " optimized", s, m);
+    ASSERT_TRUE(m.optimized);
+    ASSERT_GE(m.energies.size(), 2u) << "no step was accepted";
+    for (size_t i = 1; i < m.energies.size(); ++i) EXPECT_LT(m.energies[i], m.energies[i - 1]) << "step " << i;
+    EXPECT_EQ(m.energies.front(), m.energy_initial);
+    EXPECT_EQ(m.energies.back(), m.energy_final);
+    EXPECT_LT(m.distortion.angle, m.initial.angle);
+    EXPECT_LE(m.distortion.area, m.initial.area);
+    std::cout << name << " at " << budget << ": angle " << m.initial.angle << " -> " << m.distortion.angle << ", area "
+              << m.initial.area << " -> " << m.distortion.area << ", energy " << m.energy_initial << " -> "
+              << m.energy_final << " in " << m.iterations << " rounds, " << m.corner_stats.evaluations << " evaluations\n";
+  }
 }
 
 }  // namespace
