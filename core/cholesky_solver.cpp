@@ -10,9 +10,16 @@ namespace {
 std::atomic<long> g_factorizations{0};
 }
 
+// Below this order the simplicial factorization: the supernodes of small (surface patch) systems
+// are small, and threaded BLAS calls on them cost more than they save.
+constexpr Eigen::Index kSupernodalFrom = 20000;
+
 struct CholeskySolver::Impl {
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> supernodal;
+  Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>> simplicial;
   Eigen::Index n = 0;
+  bool use_supernodal() const { return n >= kSupernodalFrom; }
+  Eigen::ComputationInfo info() const { return use_supernodal() ? supernodal.info() : simplicial.info(); }
 };
 
 CholeskySolver::CholeskySolver(const Eigen::SparseMatrix<double>& A) : impl_(std::make_unique<Impl>()) {
@@ -20,9 +27,10 @@ CholeskySolver::CholeskySolver(const Eigen::SparseMatrix<double>& A) : impl_(std
     throw SolverError("Cholesky: matrix must be square and non-empty, got " + std::to_string(A.rows()) + " x " +
                       std::to_string(A.cols()));
   impl_->n = A.rows();
-  impl_->llt.compute(A);
+  if (impl_->use_supernodal()) impl_->supernodal.compute(A);
+  else impl_->simplicial.compute(A);
   ++g_factorizations;
-  if (impl_->llt.info() != Eigen::Success)
+  if (impl_->info() != Eigen::Success)
     throw SolverError("Cholesky: factorization of a " + std::to_string(A.rows()) +
                       " x " + std::to_string(A.rows()) + " matrix failed (not positive definite)");
 }
@@ -35,8 +43,9 @@ Eigen::MatrixXd CholeskySolver::solve(const Eigen::MatrixXd& B) const {
   if (B.rows() != impl_->n)
     throw SolverError("Cholesky: right-hand side has " + std::to_string(B.rows()) + " rows, matrix order is " +
                       std::to_string(impl_->n));
-  Eigen::MatrixXd X = impl_->llt.solve(B);
-  if (impl_->llt.info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
+  Eigen::MatrixXd X = impl_->use_supernodal() ? Eigen::MatrixXd(impl_->supernodal.solve(B))
+                                               : Eigen::MatrixXd(impl_->simplicial.solve(B));
+  if (impl_->info() != Eigen::Success) throw SolverError("Cholesky: solve failed");
   return X;
 }
 

@@ -8,8 +8,8 @@ namespace polyhex {
 
 class CholeskySolver {
  public:
-  /// Factorizes the symmetric positive definite matrix A (CHOLMOD supernodal LLT, lower triangle
-  /// read). @throws SolverError if A is not square, empty, or not positive definite.
+  /// Factorizes the symmetric positive definite matrix A (CHOLMOD LLT, lower triangle read;
+  /// supernodal from order 20,000, simplicial below). @throws SolverError if A is not square, empty, or not positive definite.
   explicit CholeskySolver(const Eigen::SparseMatrix<double>& A);
   ~CholeskySolver();
   CholeskySolver(CholeskySolver&&) noexcept;

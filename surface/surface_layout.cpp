@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 #include <unordered_map>
+#include <tuple>
 #include <unordered_set>
 
 #include "core/error.h"
@@ -308,19 +309,23 @@ class Tracer {
       best = {a, b};
       best_len = (m_.V[a] - m_.V[b]).norm();
     }
+    // A* towards b: the straight distance to b is a consistent lower bound of what is left (and
+    // exactly the last hop from a target).
     std::unordered_map<int, double> dist;
     std::unordered_map<int, int> prev;
-    using Item = std::pair<double, int>;
+    using Item = std::tuple<double, double, int>;  // (dist + straight distance to b, dist, vertex)
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    auto push = [&](int v, double l) { queue.push({l + (m_.V[v] - m_.V[b]).norm(), l, v}); };
     for (int s : from)
       if (!blocked_[s]) {
         const double l = (m_.V[a] - m_.V[s]).norm();
-        if (!dist.count(s) || l < dist[s]) dist[s] = l, prev[s] = a, queue.push({l, s});
+        if (!dist.count(s) || l < dist[s]) dist[s] = l, prev[s] = a, push(s, l);
       }
     while (!queue.empty()) {
-      const auto [dv, v] = queue.top();
+      const auto [fv, dv, v] = queue.top();
       queue.pop();
-      if (dv > dist[v] || dv >= best_len) continue;
+      if (dv > dist[v]) continue;
+      if (fv >= best_len) break;
       if (targets.count(v)) {
         const double total = dv + (m_.V[v] - m_.V[b]).norm();
         if (total < best_len) {
@@ -338,7 +343,7 @@ class Tracer {
         if (it == dist.end() || l < it->second) {
           dist[w] = l;
           prev[w] = v;
-          queue.push({l, w});
+          push(w, l);
         }
       }
     }
