@@ -24,7 +24,11 @@ uint64_t edge_key(int a, int b) { return (static_cast<uint64_t>(static_cast<uint
 // the circle, interior by a harmonic map with positive (clamped cotangent) weights, so bijective.
 class Chart {
  public:
-  Chart(const TriMesh& s, std::vector<int> tris) : s_(s), tris_(std::move(tris)) { build(); }
+  // `origin`: the corner's current position, in one of the triangles.
+  Chart(const TriMesh& s, std::vector<int> tris, const Eigen::Vector3d& origin)
+      : s_(s), tris_(std::move(tris)), origin_(origin) {
+    build();
+  }
 
   // The surface point at chart coordinates r, or nothing outside the chart's polygon.
   std::optional<Eigen::Vector3d> point(const Eigen::Vector2d& r) const {
@@ -52,8 +56,10 @@ class Chart {
     return r;
   }
 
-  // The surface point at r, or at the last chart point on the way from `from` to r.
+  // The surface point at r, or at the last chart point on the way from `from` to r, or the origin
+  // (when `from` itself falls in no triangle: a chart triangle crushed by round-off).
   Eigen::Vector3d clamped_point(const Eigen::Vector2d& from, const Eigen::Vector2d& r) const {
+    if (!r.allFinite()) return origin_;
     if (auto p = point(r)) return *p;
     double inside = 0, outside = 1;
     for (int i = 0; i < 30; ++i) {
@@ -61,7 +67,7 @@ class Chart {
       (point(from + mid * (r - from)) ? inside : outside) = mid;
     }
     if (auto p = point(from + inside * (r - from))) return *p;
-    return *point(from);
+    return origin_;
   }
 
  private:
@@ -122,6 +128,7 @@ class Chart {
 
   const TriMesh& s_;
   std::vector<int> tris_;
+  Eigen::Vector3d origin_;
   std::unordered_map<int, int> local_;
   Eigen::MatrixX2d uv_;
 };
@@ -228,8 +235,10 @@ CornerOptimization optimize_corners(const TriMesh& surface, const PolycubeDomain
   Eigen::VectorXd x0(2 * nc);
   for (Eigen::Index c = 0; c < nc; ++c) {
     const Eigen::Vector3d p = corner_points.row(c);
-    charts.emplace_back(surface, chart_triangles(surface, vertex_faces, p, opt.chart_reach * nearest[static_cast<size_t>(c)],
-                                                 opt.chart_rings));
+    charts.emplace_back(surface,
+                        chart_triangles(surface, vertex_faces, p, opt.chart_reach * nearest[static_cast<size_t>(c)],
+                                        opt.chart_rings),
+                        p);
     x0.segment<2>(2 * c) = charts.back().coordinates(p);
   }
   auto points = [&](const Eigen::VectorXd& x) {

@@ -141,15 +141,20 @@ class Tracer {
   void insert_corners() {
     const int nc = static_cast<int>(d_.V.rows());
     corner_of_.assign(m_.V.size(), -1);
-    // Bounding spheres of the triangles: most are too far to need the exact closest point.
-    std::vector<Vec> centre(m_.F.size());
-    std::vector<double> radius(m_.F.size());
-    for (size_t f = 0; f < m_.F.size(); ++f) {
-      const auto& t = m_.F[f];
-      centre[f] = (m_.V[t[0]] + m_.V[t[1]] + m_.V[t[2]]) / 3;
-      radius[f] = std::max({(m_.V[t[0]] - centre[f]).norm(), (m_.V[t[1]] - centre[f]).norm(), (m_.V[t[2]] - centre[f]).norm()});
-    }
+    // Bounding spheres of the triangles: most are too far to need the exact closest point. A split
+    // triangle keeps its sphere (its part still lies in it); the triangles a split appends get theirs.
+    std::vector<Vec> centre;
+    std::vector<double> radius;
+    auto add_spheres = [&] {
+      for (size_t f = centre.size(); f < m_.F.size(); ++f) {
+        const auto& t = m_.F[f];
+        const Vec o = (m_.V[t[0]] + m_.V[t[1]] + m_.V[t[2]]) / 3;
+        centre.push_back(o);
+        radius.push_back(std::max({(m_.V[t[0]] - o).norm(), (m_.V[t[1]] - o).norm(), (m_.V[t[2]] - o).norm()}));
+      }
+    };
     for (int c = 0; c < nc; ++c) {
+      add_spheres();
       const Vec p = d_.V.row(c).transpose();
       int best_f = -1;
       double best = std::numeric_limits<double>::infinity();
@@ -162,6 +167,7 @@ class Tracer {
         const double dist = (w[0] * m_.V[t[0]] + w[1] * m_.V[t[1]] + w[2] * m_.V[t[2]] - p).squaredNorm();
         if (dist < best) best = dist, best_f = static_cast<int>(f), best_bary = w;
       }
+      if (best_f < 0) throw MeshingError("surface layout: corner " + std::to_string(c) + " is not a finite point");
       const auto t = m_.F[best_f];
       const Vec q = best_bary[0] * m_.V[t[0]] + best_bary[1] * m_.V[t[1]] + best_bary[2] * m_.V[t[2]];
       // Snap near a vertex or an edge: no sliver triangles around corners.
