@@ -34,6 +34,25 @@ double min_sj(const HexMesh& m, const std::vector<int>& hexes) {
   return q;
 }
 
+// The quality of a vertex's hexes as smoothing ranks it: fewer inverted first, then a higher worst
+// scaled Jacobian (raising the worst alone can invert two others).
+struct VertexQuality {
+  int inverted = 0;
+  double worst = 1;
+  bool better_than(const VertexQuality& o) const {
+    return inverted < o.inverted || (inverted == o.inverted && worst > o.worst + 1e-12);
+  }
+};
+VertexQuality vertex_quality(const HexMesh& m, const std::vector<int>& hexes) {
+  VertexQuality q;
+  for (int h : hexes) {
+    const double sj = hex_sj(m, h);
+    q.inverted += sj <= 0;
+    q.worst = std::min(q.worst, sj);
+  }
+  return q;
+}
+
 }  // namespace
 
 Padding pad(const HexMesh& mesh, double depth) {
@@ -175,10 +194,10 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
       for (int w : neighbours[v]) centroid += mesh.V.row(w);
       centroid /= static_cast<double>(neighbours[v].size());
       const Eigen::RowVector3d start = mesh.V.row(v);
-      const double before = min_sj(mesh, hexes[v]);
+      const VertexQuality before = vertex_quality(mesh, hexes[v]);
       // Surface vertices of good hexes stay: smoothing them towards their neighbours on a curved
       // surface pulls the boundary off the tips and ridges (goathead: Hausdorff 0.09 -> 0.22).
-      if (roles[v] == VertexRole::OnSurface && before >= opt.surface_below) continue;
+      if (roles[v] == VertexRole::OnSurface && before.worst >= opt.surface_below) continue;
       double spacing = 0;
       for (int w : neighbours[v]) spacing += (mesh.V.row(w) - start).norm();
       spacing /= static_cast<double>(neighbours[v].size());
@@ -197,7 +216,7 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
       // Full step, then shorter ones: keep the first that does not lower the worst hex.
       bool done = false;
       for (double s : {1.0, 0.5, 0.25}) {
-        if (place(start + s * (centroid - start)) && min_sj(mesh, hexes[v]) > before + 1e-12) {
+        if (place(start + s * (centroid - start)) && vertex_quality(mesh, hexes[v]).better_than(before)) {
           ++moved;
           done = true;
           break;
@@ -206,27 +225,27 @@ int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfacePro
       }
       // Surface vertices do not search: a step along an axis projected back can land across a
       // thin part (goathead: Hausdorff 0.09 -> 0.18).
-      if (done || before >= opt.pattern_below || roles[v] == VertexRole::OnSurface) continue;
+      if (done || before.worst >= opt.pattern_below || roles[v] == VertexRole::OnSurface) continue;
       // A bad hex that the centroid does not help: pattern search along the axes, steps of half,
       // a quarter and an eighth of the mean neighbour distance, keeping the best move that raises
       // the worst hex.
-      double best = before;
+      VertexQuality best = before;
       Eigen::RowVector3d best_position = start;
       for (double s : {0.5, 0.25, 0.125}) {
         for (int axis = 0; axis < 6; ++axis) {
           Eigen::RowVector3d p = start;
           p(axis / 2) += (axis % 2 ? -s : s) * spacing;
           if (!place(p)) continue;
-          const double q = min_sj(mesh, hexes[v]);
-          if (q > best + 1e-12) {
+          const VertexQuality q = vertex_quality(mesh, hexes[v]);
+          if (q.better_than(best)) {
             best = q;
             best_position = mesh.V.row(v);
           }
         }
-        if (best > before) break;
+        if (best.better_than(before)) break;
       }
       mesh.V.row(v) = best_position;
-      if (best > before) ++moved;
+      if (best.better_than(before)) ++moved;
     }
     accepted += moved;
     if (moved == 0) break;

@@ -93,6 +93,30 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
+  // Hexes still inverted are locked by their surface vertices: free those vertices alone, untangle
+  // again, put them back on the surface, and keep the result when fewer hexes are inverted.
+  for (int attempt = 0; attempt < opt.release_attempts; ++attempt) {
+    const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+    const long inverted = (sj.array() <= 0).count();
+    if (inverted == 0) break;
+    std::vector<VertexRole> released = roles;
+    std::vector<int> moved;
+    for (Eigen::Index h = 0; h < r.hexes.hex.H.rows(); ++h)
+      if (sj[h] <= 0)
+        for (int k = 0; k < 8; ++k) {
+          const int v = r.hexes.hex.H(h, k);
+          if (released[v] != VertexRole::Free) released[v] = VertexRole::Free, moved.push_back(v);
+        }
+    if (moved.empty()) break;
+    HexMesh trial = r.hexes.hex;
+    untangle_hexes(trial, released, hex_untangle);
+    for (int v : moved) trial.V.row(v) = projector.closest(trial.V.row(v).transpose()).transpose();
+    untangle_hexes(trial, roles, hex_untangle);  // the interior follows the boundary's new positions
+    const long after = (scaled_jacobians(trial).array() <= 0).count();
+    if (after >= inverted) break;
+    r.hexes.hex = std::move(trial);
+    r.released_vertices += static_cast<int>(moved.size());
+  }
   r.seconds_optimize = seconds_since(t);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);

@@ -22,11 +22,12 @@ struct HexPipelineOptions {
   int cells = 20000;       ///< --cells: about this many hexes (ignored when size > 0)
   double size = -1;        ///< --size: hex edge length in input units
   bool align = true;
-  int optimize_rounds = 0;           ///< rounds of Algorithm 1 on the surface map (--optimize-rounds; 0: the initial map)
+  int optimize_rounds = 1;           ///< rounds of Algorithm 1 on the surface map (--optimize-rounds; 0: the initial map)
   double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer
   VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
   int smoothing_sweeps = 30;
+  int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
 };
 
@@ -40,6 +41,7 @@ struct HexPipelineResult {
   double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
   HexUntangling untangling;       ///< of the padded hexes' interior, before smoothing
   double seconds_untangle_hexes = 0;
+  int released_vertices = 0;       ///< surface vertices freed to untangle hexes that stayed inverted
   int smoothing_moves = 0;
   Eigen::VectorXd scaled_jacobian;   ///< per hex
   QualityReport quality;

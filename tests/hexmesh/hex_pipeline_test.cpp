@@ -63,7 +63,8 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 2000);
   EXPECT_EQ(r.quality.inverted, 0) << "padding and guarded smoothing leave no inverted hex";
-  EXPECT_GT(r.quality.mean, 0.75);
+  EXPECT_GT(r.quality.min, 0.2);   // measured 0.307 (Algorithm 1, one round; releasing locked surface vertices)
+  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.903
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
 }
@@ -85,8 +86,8 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 3000);
   EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.min, 0.1);
-  EXPECT_GT(r.quality.mean, 0.8);
+  EXPECT_GT(r.quality.min, 0.2);   // measured 0.325
+  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.880
   EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
   EXPECT_LT(r.hausdorff_relative, 0.01);
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.02);
