@@ -1,5 +1,6 @@
 #include "mesh.h"
 
+#include <algorithm>
 
 namespace polyhex {
 
@@ -29,6 +30,16 @@ double surface_area(const TriMesh& mesh) {
 double bounding_box_diagonal(const Eigen::MatrixX3d& V) {
   if (V.rows() == 0) return 0;
   return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
+Eigen::Vector3d half_cotangents(const TriMesh& mesh, Eigen::Index t) {
+  const Eigen::Vector3d x[3] = {mesh.V.row(mesh.F(t, 0)), mesh.V.row(mesh.F(t, 1)), mesh.V.row(mesh.F(t, 2))};
+  Eigen::Vector3d w;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d u = x[(k + 1) % 3] - x[k], v = x[(k + 2) % 3] - x[k];
+    w[k] = 0.5 * u.dot(v) / std::max(u.cross(v).norm(), 1e-300);
+  }
+  return w;
 }
 
 Eigen::Vector3d closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

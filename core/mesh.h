@@ -43,6 +43,10 @@ double surface_area(const TriMesh& mesh);
 /// Length of the diagonal of the axis-aligned bounding box of V (0 for no vertex).
 double bounding_box_diagonal(const Eigen::MatrixX3d& V);
 
+/// Half the cotangents of the angles at the corners 0, 1, 2 of triangle t: the P1 Laplacian's
+/// weights of the edges opposite them (a degenerate triangle gives huge values, never NaN).
+Eigen::Vector3d half_cotangents(const TriMesh& mesh, Eigen::Index t);
+
 /// Closest point of triangle abc to p, as barycentric coordinates (Ericson, Real-Time Collision
 /// Detection 5.1.5).
 Eigen::Vector3d closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

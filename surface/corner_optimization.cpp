@@ -105,11 +105,10 @@ class Chart {
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(ni, 2);
     for (int t : tris_) {
-      const Eigen::Vector3d x[3] = {s_.V.row(s_.F(t, 0)), s_.V.row(s_.F(t, 1)), s_.V.row(s_.F(t, 2))};
-      const double twice_area = std::max((x[1] - x[0]).cross(x[2] - x[0]).norm(), 1e-300);
+      const Eigen::Vector3d half_cot = half_cotangents(s_, t);
       for (int k = 0; k < 3; ++k) {
         const int i = (k + 1) % 3, j = (k + 2) % 3;
-        const double w = std::max(0.5 * (x[i] - x[k]).dot(x[j] - x[k]) / twice_area, 1e-3);
+        const double w = std::max(half_cot[k], 1e-3);
         const int li = local_.at(s_.F(t, i)), lj = local_.at(s_.F(t, j));
         for (const auto& [p, q] : {std::pair{li, lj}, std::pair{lj, li}}) {
           if (interior_of[static_cast<size_t>(p)] < 0) continue;

@@ -13,11 +13,9 @@ MapEnergy map_energy(const SurfaceLayout& layout, int facets, const Eigen::Matri
     const Eigen::Vector3d u[3] = {U.row(m.F(t, 0)), U.row(m.F(t, 1)), U.row(m.F(t, 2))};
     const double twice_area = (x[1] - x[0]).cross(x[2] - x[0]).norm();
     if (!(twice_area > 0)) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int i = (k + 1) % 3, j = (k + 2) % 3;
-      const double cot = (x[i] - x[k]).dot(x[j] - x[k]) / twice_area;
-      e.harmonic.row(q) += 0.25 * cot * (u[i] - u[j]).cwiseAbs2().transpose();
-    }
+    const Eigen::Vector3d w = half_cotangents(m, t);
+    for (int k = 0; k < 3; ++k)
+      e.harmonic.row(q) += 0.5 * w[k] * (u[(k + 1) % 3] - u[(k + 2) % 3]).cwiseAbs2().transpose();
     const double image_area = 0.5 * (u[1] - u[0]).cross(u[2] - u[0]).norm();
     e.area[q] += image_area * image_area / (0.5 * twice_area);
   }

@@ -47,13 +47,7 @@ MapSmoothing smooth_across_edges(const SurfaceLayout& layout, const PolycubeDoma
   }
   // Cotangent weights of the surface per triangle corner (the opposite edge).
   Eigen::MatrixX3d w(m.F.rows(), 3);
-  for (Eigen::Index t = 0; t < m.F.rows(); ++t) {
-    const Eigen::Vector3d x[3] = {m.V.row(m.F(t, 0)), m.V.row(m.F(t, 1)), m.V.row(m.F(t, 2))};
-    const double twice_area = std::max((x[1] - x[0]).cross(x[2] - x[0]).norm(), 1e-300);
-    for (int k = 0; k < 3; ++k) {
-      w(t, k) = 0.5 * (x[(k + 1) % 3] - x[k]).dot(x[(k + 2) % 3] - x[k]) / twice_area;
-    }
-  }
+  for (Eigen::Index t = 0; t < m.F.rows(); ++t) w.row(t) = half_cotangents(m, t).transpose();
 
   for (int a = 0; a < 3; ++a) {
     std::vector<int> free_index(static_cast<size_t>(nv), -1);

@@ -15,11 +15,6 @@
 namespace polyhex {
 namespace {
 
-double cot(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& o) {
-  const Eigen::Vector3d u = a - o, v = b - o;
-  return u.dot(v) / std::max(u.cross(v).norm(), 1e-300);
-}
-
 bool folded(const Eigen::MatrixX3d& U, const Eigen::MatrixX3i& F, const std::vector<int>& tris, const Eigen::Vector3d& n) {
   for (int t : tris) {
     const Eigen::Vector3d a = U.row(F(t, 0)), b = U.row(F(t, 1)), c = U.row(F(t, 2));
@@ -109,11 +104,13 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d,
     // Cotangent weight of the edge opposite corner k of each patch triangle.
     std::vector<std::array<double, 3>> cot_w(T.size());
     double mean = 0;
-    for (size_t i = 0; i < T.size(); ++i)
+    for (size_t i = 0; i < T.size(); ++i) {
+      const Eigen::Vector3d w = half_cotangents(m, T[i]);
       for (int k = 0; k < 3; ++k) {
-        cot_w[i][k] = 0.5 * cot(m.V.row(m.F(T[i], (k + 1) % 3)), m.V.row(m.F(T[i], (k + 2) % 3)), m.V.row(m.F(T[i], k)));
-        mean += std::abs(cot_w[i][k]);
+        cot_w[i][k] = w[k];
+        mean += std::abs(w[k]);
       }
+    }
     mean /= std::max<double>(1.0, 3.0 * T.size());
     // Solves the patch with weights w(i, k) for the edge opposite corner k of triangle i; false if singular.
     auto solve = [&](const std::function<double(size_t, int)>& w) {
