@@ -1,5 +1,6 @@
 #pragma once
 // Improving a pulled-back hex mesh: a padding layer along the boundary and quality-guarded smoothing.
+#include <memory>
 #include <vector>
 
 #include "core/mesh.h"
@@ -29,6 +30,7 @@ struct SmoothingOptions {
 };
 
 class SurfaceProjector;
+class CholeskySolver;
 
 /// Vertex roles in smoothing.
 enum class VertexRole : char { Free, Fixed, OnSurface };
@@ -46,6 +48,22 @@ struct HexUntangling {
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {});
+
+/// untangle_hexes() for one connectivity and one set of roles, run as often as needed: it owns the
+/// factorization of the graph Laplacian, so runs after the first factorize nothing.
+class HexUntangler {
+ public:
+  /// @throws InvalidInput if roles does not have #V entries
+  HexUntangler(const HexMesh& mesh, const std::vector<VertexRole>& roles);
+  ~HexUntangler();
+  /// @throws InvalidInput if `mesh` does not have the connectivity and vertex count given at construction
+  HexUntangling run(HexMesh& mesh, const UntangleOptions& opt = {}) const;
+
+ private:
+  HexArray H_;
+  std::vector<char> fixed_;
+  std::unique_ptr<CholeskySolver> solver_;
+};
 
 /// Moves every free vertex towards the centroid of its edge neighbours when that does not lower
 /// the lowest scaled Jacobian of its hexes (so an inverted hex can only get better), in sweeps.

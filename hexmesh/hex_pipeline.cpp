@@ -89,7 +89,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
   hex_untangle.max_stalled_outer = 3;  // corners locked by surface vertices are left to smooth()
-  r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
+  const HexUntangler untangler(r.hexes.hex, roles);  // one factorization for every run with these roles
+  r.untangling = untangler.run(r.hexes.hex, hex_untangle);
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
@@ -111,7 +112,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     HexMesh trial = r.hexes.hex;
     untangle_hexes(trial, released, hex_untangle);
     for (int v : moved) trial.V.row(v) = projector.closest(trial.V.row(v).transpose()).transpose();
-    untangle_hexes(trial, roles, hex_untangle);  // the interior follows the boundary's new positions
+    untangler.run(trial, hex_untangle);  // the interior follows the boundary's new positions
     const long after = (scaled_jacobians(trial).array() <= 0).count();
     if (after >= inverted) break;
     r.hexes.hex = std::move(trial);
