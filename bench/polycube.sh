@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The surface stage on ../shared/meshes at budgets 8 (genus 0), 20 and 60: corners, facets,
+# The surface stage's initial map (--no-optimize; bench/optimize.sh runs Algorithm 1) on ../shared/meshes
+# at budgets 8 (genus 0), 20 and 60: corners, facets,
 # distortion, seconds, peak memory, and the verdict of the independent ../shared/checks/mapcheck.py.
 #   bash bench/polycube.sh [OUT.md]
 set -euo pipefail
@@ -14,7 +15,7 @@ for m in "$SHARED"/meshes/*.obj "$SHARED"/meshes/*.off; do
   for b in 8 20 60; do
     [ "$b" = 8 ] && [ "$genus" != 0 ] && continue
     d="$TMP/$name-$b"
-    timed /dev/null "$TMP/err" "$BIN" --quiet polycube "$m" -o "$d" --corners "$b"
+    timed /dev/null "$TMP/err" "$BIN" --quiet polycube "$m" -o "$d" --corners "$b" --no-optimize
     if [ "$STATUS" = 0 ]; then
       row=$(/usr/bin/python3 "$SHARED/checks/mapcheck.py" "$d" --budget "$b" | /usr/bin/python3 -c '
 import json, sys
