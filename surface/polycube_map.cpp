@@ -8,8 +8,9 @@
 namespace polyhex {
 namespace {
 
-bool valid(const SurfaceLayout& layout, const PolycubeDomain& d, const PatchMapResult& maps) {
-  return flipped_triangles(layout, d, maps.U) == 0 && degenerate_images(layout.mesh.F, maps.U) == 0;
+// No image triangle flipped or crushed.
+bool valid(const SurfaceLayout& layout, const PolycubeDomain& d, const Eigen::MatrixX3d& U) {
+  return flipped_triangles(layout, d, U) == 0 && degenerate_images(layout.mesh.F, U) == 0;
 }
 
 }  // namespace
@@ -52,7 +53,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   out.initial = distortion(out.layout, maps.U);
   out.initial.per_triangle_angle.resize(0);
   out.initial.per_triangle_area.resize(0);
-  if (opt.optimize && valid(out.layout, domain, maps)) {
+  if (opt.optimize && valid(out.layout, domain, maps.U)) {
     out.optimized = true;
     Eigen::MatrixX3d corner_points(domain.V.rows(), 3);
     for (Eigen::Index c = 0; c < domain.V.rows(); ++c) corner_points.row(c) = out.layout.mesh.V.row(out.layout.corner_vertex[c]);
@@ -75,7 +76,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
         rescaled.V = domain.V + fraction * (step.V - domain.V);
         PatchMapResult m = map_patches(out.layout, rescaled);
         const MapEnergy e = map_energy(out.layout, facets, m.U);
-        if (!valid(out.layout, rescaled, m) || !(e.total(opt.alpha) < out.energy_final)) continue;
+        if (!valid(out.layout, rescaled, m.U) || !(e.total(opt.alpha) < out.energy_final)) continue;
         const Distortion dist = distortion(out.layout, m.U);
         if (dist.angle > current.angle || dist.area > current.area) continue;
         domain = std::move(rescaled);
@@ -128,7 +129,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
       Eigen::MatrixX3d best;
       for (double t = 1; t >= 0.125 && smoothed.flipped == 0; t /= 2) {
         const Eigen::MatrixX3d U = (1 - t) * maps.U + t * smoothed.U;
-        if (flipped_triangles(out.layout, domain, U) > 0 || degenerate_images(out.layout.mesh.F, U) > 0) continue;
+        if (!valid(out.layout, domain, U)) continue;
         const Distortion dist = distortion(out.layout, U);
         if (dist.angle < current.angle && dist.area <= out.initial.area) {
           best = U;
