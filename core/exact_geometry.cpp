@@ -101,6 +101,11 @@ Eigen::Vector3d SurfaceProjector::closest(const Eigen::Vector3d& p) const {
   return {c.x(), c.y(), c.z()};
 }
 
+int SurfaceProjector::closest_face(const Eigen::Vector3d& p) const {
+  const auto hit = impl_->tree.closest_point_and_primitive(Point(p.x(), p.y(), p.z()));
+  return static_cast<int>(hit.second - impl_->triangles.cbegin());
+}
+
 Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMesh& surface) {
   const SurfaceProjector projector(surface);
   Eigen::VectorXd d(points.rows());

@@ -34,6 +34,8 @@ class SurfaceProjector {
   explicit SurfaceProjector(const TriMesh& surface);
   ~SurfaceProjector();
   Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
+  /// The triangle (index into the surface's F) on which closest(p) lies.
+  int closest_face(const Eigen::Vector3d& p) const;
 
  private:
   struct Impl;

@@ -2,6 +2,7 @@ add_library(polyhex_hexmesh
   hex_quality.cpp
   tet_locator.cpp
   hex_extraction.cpp
+  boundary_projection.cpp
   hex_optimization.cpp
   hex_pipeline.cpp)
 add_library(polyhex::hexmesh ALIAS polyhex_hexmesh)

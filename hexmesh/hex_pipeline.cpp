@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/exact_geometry.h"
+#include "hexmesh/boundary_projection.h"
 #include "volume/harmonic_map.h"
 #include "volume/tet_laplacian.h"
 #include "volume/untangle.h"
@@ -96,8 +97,10 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
   // Hexes still inverted are locked by their surface vertices: free those vertices alone, untangle
   // again, put them back on the surface, and keep the result when fewer hexes are inverted.
+  UntangleOptions release_untangle = hex_untangle;
+  release_untangle.max_seconds *= opt.release_budget;
+  Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
   for (int attempt = 0; attempt < opt.release_attempts; ++attempt) {
-    const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
     const long inverted = (sj.array() <= 0).count();
     if (inverted == 0) break;
     std::vector<VertexRole> released = roles;
@@ -110,16 +113,17 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
         }
     if (moved.empty()) break;
     HexMesh trial = r.hexes.hex;
-    untangle_hexes(trial, released, hex_untangle);
-    for (int v : moved) trial.V.row(v) = projector.closest(trial.V.row(v).transpose()).transpose();
-    untangler.run(trial, hex_untangle);  // the interior follows the boundary's new positions
-    const long after = (scaled_jacobians(trial).array() <= 0).count();
-    if (after >= inverted) break;
+    untangle_hexes(trial, released, release_untangle);
+    project_back(trial, moved, r.hexes.hex.V, surface);  // not across a thin part
+    untangler.run(trial, release_untangle);  // the interior follows the boundary's new positions
+    Eigen::VectorXd trial_sj = scaled_jacobians(trial);
+    if ((trial_sj.array() <= 0).count() >= inverted) break;
     r.hexes.hex = std::move(trial);
+    sj = std::move(trial_sj);
     r.released_vertices += static_cast<int>(moved.size());
   }
   r.seconds_optimize = seconds_since(t);
-  r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
+  r.scaled_jacobian = std::move(sj);
   r.quality = quality_report(r.scaled_jacobian);
   const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);
   TriMesh boundary;

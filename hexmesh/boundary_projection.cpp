@@ -1,0 +1,129 @@
+#include "boundary_projection.h"
+
+#include <algorithm>
+#include <deque>
+#include <string>
+
+#include "core/error.h"
+#include "core/exact_geometry.h"
+#include "hexmesh/hex_extraction.h"
+
+namespace polyhex {
+namespace {
+
+// Closest points on the surface near a given one: a breadth-first walk over the triangles.
+class LocalSurface {
+ public:
+  explicit LocalSurface(const TriMesh& s) : s_(s), offset_(s.V.rows() + 1, 0), normal_(s.F.rows(), 3), stamp_(s.F.rows(), 0) {
+    for (Eigen::Index i = 0; i < s.F.size(); ++i) ++offset_[s.F.data()[i] + 1];
+    for (size_t v = 1; v < offset_.size(); ++v) offset_[v] += offset_[v - 1];
+    faces_.resize(s.F.size());
+    std::vector<int> fill(offset_.begin(), offset_.end() - 1);
+    for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+      for (int k = 0; k < 3; ++k) faces_[fill[s.F(f, k)]++] = static_cast<int>(f);
+      const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      normal_.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
+    }
+  }
+
+  Eigen::Vector3d normal(int f) const { return normal_.row(f).transpose(); }
+
+  Eigen::Vector3d closest_on(int f, const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d a = s_.V.row(s_.F(f, 0)), b = s_.V.row(s_.F(f, 1)), c = s_.V.row(s_.F(f, 2));
+    const Eigen::Vector3d w = closest_barycentric(p, a, b, c);
+    return w[0] * a + w[1] * b + w[2] * c;
+  }
+
+  /// The closest point to p (and its triangle) among the triangles whose normal has a positive
+  /// dot product with `side`, reached from f0 through triangles within `reach` of x0.
+  std::pair<Eigen::Vector3d, int> project(const Eigen::Vector3d& p, int f0, const Eigen::Vector3d& x0, double reach,
+                                          const Eigen::Vector3d& side) const {
+    ++tick_;
+    std::deque<int> queue{f0};
+    stamp_[f0] = tick_;
+    Eigen::Vector3d best = closest_on(f0, p);
+    int best_face = f0;
+    double best_distance = (best - p).squaredNorm();
+    int visited = 0;
+    while (!queue.empty() && visited < kMaxVisited) {
+      const int f = queue.front();
+      queue.pop_front();
+      ++visited;
+      if (f != f0 && normal(f).dot(side) > 0) {
+        const Eigen::Vector3d q = closest_on(f, p);
+        const double d = (q - p).squaredNorm();
+        if (d < best_distance) best = q, best_face = f, best_distance = d;
+      }
+      if ((closest_on(f, x0) - x0).norm() > reach) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int v = s_.F(f, k);
+        for (int i = offset_[v]; i < offset_[v + 1]; ++i)
+          if (stamp_[faces_[i]] != tick_) {
+            stamp_[faces_[i]] = tick_;
+            queue.push_back(faces_[i]);
+          }
+      }
+    }
+    return {best, best_face};
+  }
+
+ private:
+  static constexpr int kMaxVisited = 4000;
+  const TriMesh& s_;
+  std::vector<int> offset_, faces_;
+  Eigen::MatrixX3d normal_;
+  mutable std::vector<int> stamp_;
+  mutable int tick_ = 0;
+};
+
+// Per vertex of the boundary quads of `mesh`: the quads and the edge neighbours.
+struct BoundaryStar {
+  Eigen::MatrixX4i B;
+  std::vector<std::vector<int>> quads, neighbours;
+  explicit BoundaryStar(const HexMesh& mesh) : B(hex_boundary(mesh.H)), quads(mesh.V.rows()), neighbours(mesh.V.rows()) {
+    for (Eigen::Index q = 0; q < B.rows(); ++q)
+      for (int k = 0; k < 4; ++k) {
+        const int v = B(q, k);
+        quads[v].push_back(static_cast<int>(q));
+        for (int w : {B(q, (k + 1) % 4), B(q, (k + 3) % 4)})
+          if (std::find(neighbours[v].begin(), neighbours[v].end(), w) == neighbours[v].end()) neighbours[v].push_back(w);
+      }
+  }
+  // Sum over the quads of v of twice their area along their outward normal.
+  Eigen::Vector3d side(const Eigen::MatrixX3d& V, int v) const {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (int q : quads[v]) n += quad_normal(V, q);
+    return n;
+  }
+  Eigen::Vector3d quad_normal(const Eigen::MatrixX3d& V, int q) const {
+    const Eigen::Vector3d a = V.row(B(q, 0)), b = V.row(B(q, 1)), c = V.row(B(q, 2)), d = V.row(B(q, 3));
+    return (c - a).cross(d - b);
+  }
+  double mean_edge(const Eigen::MatrixX3d& V, int v) const {
+    double edge = 0;
+    for (int w : neighbours[v]) edge += (V.row(w) - V.row(v)).norm();
+    return edge / static_cast<double>(neighbours[v].size());
+  }
+};
+
+}  // namespace
+
+void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from, const TriMesh& surface) {
+  if (from.rows() != mesh.V.rows())
+    throw InvalidInput("project_back: " + std::to_string(from.rows()) + " positions for " + std::to_string(mesh.V.rows()) +
+                       " vertices");
+  const BoundaryStar star(mesh);
+  const LocalSurface local(surface);
+  const SurfaceProjector projector(surface);
+  const Eigen::MatrixX3d moved = mesh.V;
+  for (int v : vertices) {
+    if (star.quads[v].empty()) throw InvalidInput("project_back: vertex " + std::to_string(v) + " is not on the boundary");
+    const Eigen::Vector3d x0 = from.row(v).transpose(), p = moved.row(v).transpose();
+    const int f0 = projector.closest_face(x0);
+    const double reach = 2 * (p - x0).norm() + star.mean_edge(from, v);
+    mesh.V.row(v) = local.project(p, f0, x0, reach, star.side(from, v)).first.transpose();
+  }
+}
+
+}  // namespace polyhex

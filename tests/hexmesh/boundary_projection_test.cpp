@@ -1,0 +1,56 @@
+#include "hexmesh/boundary_projection.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/exact_geometry.h"
+#include "support/test_support.h"
+
+namespace polyhex {
+namespace {
+
+// 2 x 2 x 2 hexes filling the thin slab [0,1]^2 x [0, 0.02], and the slab's surface.
+struct Slab {
+  HexMesh hex = test::hex_grid(2);
+  TriMesh surface = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 1, 0.02));
+  Slab() {
+    hex.V.col(0) *= 0.5;
+    hex.V.col(1) *= 0.5;
+    hex.V.col(2) *= 0.01;
+  }
+  static int vertex(int i, int j, int k) { return i + 3 * (j + 3 * k); }
+};
+
+TEST(ProjectBack, DoesNotJumpAcrossAThinPart) {
+  Slab s;
+  const int top = Slab::vertex(1, 1, 2);
+  const Eigen::MatrixX3d from = s.hex.V;
+  s.hex.V.row(top) << 0.5, 0.5, -0.003;  // pushed through the slab: the bottom is now closest
+  ASSERT_NEAR(SurfaceProjector(s.surface).closest(s.hex.V.row(top).transpose()).z(), 0.0, 1e-12);
+  project_back(s.hex, {top}, from, s.surface);
+  EXPECT_LE((s.hex.V.row(top) - Eigen::RowVector3d(0.5, 0.5, 0.02)).norm(), 1e-12);
+}
+
+TEST(ProjectBack, AShortMoveEndsAtTheClosestPoint) {
+  Slab s;
+  const int top = Slab::vertex(1, 1, 2), side = Slab::vertex(2, 1, 1);
+  const Eigen::MatrixX3d from = s.hex.V;
+  s.hex.V.row(top) << 0.6, 0.45, 0.03;
+  s.hex.V.row(side) << 1.004, 0.55, 0.012;
+  const HexMesh moved = s.hex;
+  project_back(s.hex, {top, side}, from, s.surface);
+  const SurfaceProjector projector(s.surface);
+  for (int v : {top, side})
+    EXPECT_LE((s.hex.V.row(v).transpose() - projector.closest(moved.V.row(v).transpose())).norm(), 1e-12) << v;
+  // Vertices not listed do not move.
+  EXPECT_TRUE(s.hex.V.row(Slab::vertex(0, 0, 0)) == from.row(Slab::vertex(0, 0, 0)));
+}
+
+TEST(ProjectBack, RejectsAnInteriorVertex) {
+  Slab s;
+  EXPECT_THROW(project_back(s.hex, {Slab::vertex(1, 1, 1)}, s.hex.V, s.surface), InvalidInput);
+  EXPECT_THROW(project_back(s.hex, {0}, Eigen::MatrixX3d::Zero(3, 3), s.surface), InvalidInput);
+}
+
+}  // namespace
+}  // namespace polyhex
