@@ -31,7 +31,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double untangle_seconds = UntangleOptions{}.max_seconds;
     double alpha = 1.0;
     int optimize_rounds = HexPipelineOptions{}.optimize_rounds;
-    bool no_align = false, no_padding = false;
+    bool no_align = false, no_padding = false, strict_corners = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -42,6 +42,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--keep", args->keep, "also write domain.vtp, surface_map.vtp, tets.vtu and report.json here");
   sub->add_option("--report", args->report, "write the report (JSON) here");
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
+  sub->add_flag("--strict-corners", args->strict_corners,
+                "exit 3 when no polycube fits the corner budget (default: take the one with the fewest corners found)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   sub->add_option("--alpha", args->alpha, "weight of the area term of the surface map's optimization")->capture_default_str();
   sub->add_option("--optimize-rounds", args->optimize_rounds,
@@ -60,6 +62,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             progress.stage("pipeline");
             HexPipelineOptions opt;
             opt.corner_budget = args->corners;
+            opt.strict_budget = args->strict_corners;
             opt.cells = args->cells;
             opt.size = args->size;
             opt.align = !args->no_align;
@@ -68,6 +71,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
             const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
+            if (r.surface.seed.domain.V.rows() > args->corners)
+              progress.warn("no polycube within " + std::to_string(args->corners) + " corners; the one with the fewest (" +
+                            std::to_string(r.surface.seed.domain.V.rows()) + ") is used (--strict-corners to fail instead)");
             if (r.volume.inverted_after > 0)
               progress.warn(std::to_string(r.volume.inverted_after) + " of " + std::to_string(r.volume.tets.T.rows()) +
                             " image tets of the volume map stay inverted (see the hex quality report)");

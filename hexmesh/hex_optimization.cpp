@@ -9,6 +9,7 @@
 #include "core/cholesky_solver.h"
 #include "core/error.h"
 #include "core/exact_geometry.h"
+#include "hexmesh/boundary_projection.h"
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_quality.h"
 
@@ -175,6 +176,94 @@ HexUntangling HexUntangler::run(HexMesh& mesh, const UntangleOptions& opt) const
 
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
   return HexUntangler(mesh, roles).run(mesh, opt);
+}
+
+namespace {
+
+// One release of the region around hex `seed`; true when it lowered the inverted count (sj updated).
+bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface, const ReleaseOptions& opt,
+                    const std::vector<std::vector<int>>& hexes, int seed, Eigen::VectorXd& sj, int& freed_count) {
+  // The region: rings of hexes sharing a vertex, grown from the seed.
+  std::vector<int> region{seed}, front{seed};
+  std::vector<char> in_region(mesh.H.rows(), 0);
+  in_region[seed] = 1;
+  for (int ring = 0; ring < opt.rings; ++ring) {
+    std::vector<int> next;
+    for (int h : front)
+      for (int k = 0; k < 8; ++k)
+        for (int g : hexes[mesh.H(h, k)])
+          if (!in_region[g]) in_region[g] = 1, next.push_back(g);
+    region.insert(region.end(), next.begin(), next.end());
+    front = std::move(next);
+  }
+  // The region as its own mesh; a vertex with a hex outside the region stays.
+  std::vector<int> local(mesh.V.rows(), -1), global;
+  HexMesh part;
+  part.H.resize(static_cast<Eigen::Index>(region.size()), 8);
+  for (size_t i = 0; i < region.size(); ++i)
+    for (int k = 0; k < 8; ++k) {
+      const int v = mesh.H(region[i], k);
+      if (local[v] < 0) local[v] = static_cast<int>(global.size()), global.push_back(v);
+      part.H(static_cast<Eigen::Index>(i), k) = local[v];
+    }
+  auto load = [&](const HexMesh& from) {
+    part.V.resize(static_cast<Eigen::Index>(global.size()), 3);
+    for (size_t i = 0; i < global.size(); ++i) part.V.row(static_cast<Eigen::Index>(i)) = from.V.row(global[i]);
+  };
+  auto store = [&](HexMesh& to) {
+    for (size_t i = 0; i < global.size(); ++i) to.V.row(global[i]) = part.V.row(static_cast<Eigen::Index>(i));
+  };
+  std::vector<VertexRole> first(global.size(), VertexRole::Fixed), second(global.size(), VertexRole::Fixed);
+  std::vector<int> freed;
+  for (size_t i = 0; i < global.size(); ++i) {
+    const int v = global[i];
+    const bool inside = std::all_of(hexes[v].begin(), hexes[v].end(), [&](int h) { return in_region[h] != 0; });
+    if (!inside) continue;
+    const bool of_inverted = std::any_of(hexes[v].begin(), hexes[v].end(), [&](int h) { return sj[h] <= 0; });
+    if (roles[v] == VertexRole::Free) {
+      first[i] = second[i] = VertexRole::Free;
+    } else if (of_inverted) {
+      first[i] = VertexRole::Free;
+      freed.push_back(v);
+    }
+  }
+  if (freed.empty()) return false;
+  load(mesh);
+  untangle_hexes(part, first, opt.untangle);
+  HexMesh trial = mesh;
+  store(trial);
+  project_back(trial, freed, mesh.V, surface);  // not across a thin part
+  load(trial);
+  untangle_hexes(part, second, opt.untangle);  // the interior follows the freed vertices' new positions
+  store(trial);
+  int change = 0;
+  Eigen::VectorXd region_sj(static_cast<Eigen::Index>(region.size()));
+  for (size_t i = 0; i < region.size(); ++i) {
+    region_sj[static_cast<Eigen::Index>(i)] = hex_sj(trial, region[i]);
+    change += (region_sj[static_cast<Eigen::Index>(i)] <= 0) - (sj[region[i]] <= 0);
+  }
+  if (change >= 0) return false;
+  mesh.V = std::move(trial.V);
+  for (size_t i = 0; i < region.size(); ++i) sj[region[i]] = region_sj[static_cast<Eigen::Index>(i)];
+  freed_count += static_cast<int>(freed.size());
+  return true;
+}
+
+}  // namespace
+
+Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
+                         const ReleaseOptions& opt) {
+  if (roles.size() != static_cast<size_t>(mesh.V.rows()))
+    throw InvalidInput("release_inverted: " + std::to_string(roles.size()) + " roles for " +
+                       std::to_string(mesh.V.rows()) + " vertices");
+  Release out;
+  Eigen::VectorXd sj = scaled_jacobians(mesh);
+  out.inverted_before = static_cast<int>((sj.array() <= 0).count());
+  const auto hexes = vertex_hexes(mesh);
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
+    if (sj[h] <= 0) out.kept = release_region(mesh, roles, surface, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
+  out.inverted_after = static_cast<int>((sj.array() <= 0).count());
+  return out;
 }
 
 int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfaceProjector* surface,

@@ -65,6 +65,30 @@ class HexUntangler {
   std::unique_ptr<CholeskySolver> solver_;
 };
 
+struct ReleaseOptions {
+  int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them
+  UntangleOptions untangle; ///< of each of the two untangles of the region
+};
+
+struct Release {
+  int freed = 0;           ///< surface (and feature) vertices freed in the regions kept
+  int inverted_before = 0; ///< hexes with scaled Jacobian <= 0 in the whole mesh
+  int inverted_after = 0;
+  bool kept = false;       ///< some region was kept
+};
+
+/// Hexes left inverted after untangle_hexes() and smooth() are locked by their surface vertices.
+/// For each inverted hex in turn, a release frees the OnSurface and Fixed vertices of the inverted
+/// hexes in the region around it (opt.rings of hexes; everything outside stays), untangles the
+/// region, puts the freed vertices back on `surface` near where they were (project_back()),
+/// untangles the region's Free vertices again with the freed ones held on the surface, and keeps
+/// the result only when fewer of the region's hexes are inverted. Local, so its cost does not grow
+/// with the mesh.
+/// @param roles  #mesh.V
+/// @throws InvalidInput if roles does not have #V entries
+Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
+                         const ReleaseOptions& opt = {});
+
 /// Moves every free vertex towards the centroid of its edge neighbours when that does not lower
 /// the lowest scaled Jacobian of its hexes (so an inverted hex can only get better), in sweeps.
 /// OnSurface vertices whose worst hex is below opt.surface_below move to the surface point

@@ -16,6 +16,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   HexPipelineResult r;
   PolycubeMapOptions map_opt;
   map_opt.corner_budget = opt.corner_budget;
+  map_opt.exceed_budget = !opt.strict_budget;
   map_opt.align = opt.align;
   map_opt.optimize = opt.optimize_rounds > 0;
   map_opt.alpha = opt.alpha;
@@ -89,41 +90,23 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   t_untangle = std::chrono::steady_clock::now();
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
-  hex_untangle.max_stalled_outer = 3;  // corners locked by surface vertices are left to smooth()
-  const HexUntangler untangler(r.hexes.hex, roles);  // one factorization for every run with these roles
-  r.untangling = untangler.run(r.hexes.hex, hex_untangle);
+  // Corners locked by surface vertices are left to smooth() and release_inverted(): on 3holes the
+  // last inverted corner stayed through 4 more outer iterations (10 s) and smooth() then fixed it.
+  hex_untangle.max_stalled_outer = 1;
+  r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
-  // Hexes still inverted are locked by their surface vertices: free those vertices alone, untangle
-  // again, put them back on the surface, and keep the result when fewer hexes are inverted.
-  UntangleOptions release_untangle = hex_untangle;
-  release_untangle.max_seconds *= opt.release_budget;
-  Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+  // Hexes still inverted are locked by their surface vertices: release them, region by region.
+  ReleaseOptions release;
+  release.untangle = hex_untangle;
   for (int attempt = 0; attempt < opt.release_attempts; ++attempt) {
-    const long inverted = (sj.array() <= 0).count();
-    if (inverted == 0) break;
-    std::vector<VertexRole> released = roles;
-    std::vector<int> moved;
-    for (Eigen::Index h = 0; h < r.hexes.hex.H.rows(); ++h)
-      if (sj[h] <= 0)
-        for (int k = 0; k < 8; ++k) {
-          const int v = r.hexes.hex.H(h, k);
-          if (released[v] != VertexRole::Free) released[v] = VertexRole::Free, moved.push_back(v);
-        }
-    if (moved.empty()) break;
-    HexMesh trial = r.hexes.hex;
-    untangle_hexes(trial, released, release_untangle);
-    project_back(trial, moved, r.hexes.hex.V, surface);  // not across a thin part
-    untangler.run(trial, release_untangle);  // the interior follows the boundary's new positions
-    Eigen::VectorXd trial_sj = scaled_jacobians(trial);
-    if ((trial_sj.array() <= 0).count() >= inverted) break;
-    r.hexes.hex = std::move(trial);
-    sj = std::move(trial_sj);
-    r.released_vertices += static_cast<int>(moved.size());
+    const Release round = release_inverted(r.hexes.hex, roles, surface, release);
+    if (!round.kept) break;
+    r.released_vertices += round.freed;
   }
   r.seconds_optimize = seconds_since(t);
-  r.scaled_jacobian = std::move(sj);
+  r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);
   const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);
   TriMesh boundary;

@@ -19,6 +19,7 @@ inline VolumeMapOptions lenient_volume() {
 
 struct HexPipelineOptions {
   int corner_budget = 60;  ///< --corners
+  bool strict_budget = false;  ///< --strict-corners: fail when no polycube fits the budget (else the smallest is taken)
   int cells = 20000;       ///< --cells: about this many hexes (ignored when size > 0)
   double size = -1;        ///< --size: hex edge length in input units
   bool align = true;
@@ -29,10 +30,6 @@ struct HexPipelineOptions {
   int smoothing_sweeps = 30;
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
-  /// Time budget of each of the two untangles of a release round, as a fraction of
-  /// hex_untangle_seconds: the release acts on a few hexes and runs at most 2 x release_attempts
-  /// untangles (bunny at 10,000 cells: a round that did not help took 15 s at full budget).
-  double release_budget = 0.25;
 };
 
 struct HexPipelineResult {

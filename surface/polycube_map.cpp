@@ -21,6 +21,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   PolycubeSeedOptions seed_opt;
   seed_opt.corner_budget = opt.corner_budget;
   seed_opt.align = opt.align;
+  seed_opt.exceed_budget = opt.exceed_budget;
   out.seed = seed_polycube(surface, genus, seed_opt);
   out.seconds_domain = seconds_since(t);
 

@@ -15,6 +15,7 @@ namespace polyhex {
 
 struct PolycubeMapOptions {
   int corner_budget = 60;  ///< --corners
+  bool exceed_budget = false;  ///< PolycubeSeedOptions::exceed_budget
   bool align = true;       ///< rotate to principal axes before voxelizing (--no-align)
   bool optimize = true;    ///< run Algorithm 1 (--no-optimize skips it)
   double alpha = 1.0;      ///< weight of the area term (--alpha)

@@ -18,6 +18,18 @@ Eigen::MatrixX3d Frame::to_world(const Eigen::MatrixX3d& X) const {
   return ((X * scale) * R.transpose()).rowwise() + center.transpose();
 }
 
+double axis_alignment(const TriMesh& surface, const Eigen::Matrix3d& R) {
+  double aligned = 0, total = 0;
+  for (Eigen::Index t = 0; t < surface.F.rows(); ++t) {
+    const Eigen::Vector3d a = surface.V.row(surface.F(t, 0)), b = surface.V.row(surface.F(t, 1)),
+                          c = surface.V.row(surface.F(t, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // twice the area
+    aligned += (R.transpose() * n).cwiseAbs().maxCoeff();
+    total += n.norm();
+  }
+  return total > 0 ? aligned / total : 0;
+}
+
 Frame normalizing_frame(const TriMesh& surface, bool align) {
   Frame f;
   if (align) {
@@ -42,6 +54,8 @@ Frame normalizing_frame(const TriMesh& surface, bool align) {
       f.R.col(0) = eig.eigenvectors().col(2);
       f.R.col(1) = eig.eigenvectors().col(1);
       f.R.col(2) = f.R.col(0).cross(f.R.col(1));
+      const double own = axis_alignment(surface, Eigen::Matrix3d::Identity());
+      if (own >= kPartAlignment && own > axis_alignment(surface, f.R)) f.R.setIdentity();
     }
   }
   const Eigen::MatrixX3d rotated = surface.V * f.R;
@@ -209,7 +223,7 @@ PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeed
   if (fitting) seed.corners_before = static_cast<int>(start->domain.V.rows());
   auto result = opt.simplify ? simplifier.simplify(std::move(*start), opt.corner_budget, &seed.planes_removed)
                              : std::move(*start);
-  if (result.domain.V.rows() > opt.corner_budget)
+  if (result.domain.V.rows() > opt.corner_budget && !opt.exceed_budget)
     throw MeshingError("polycube: no polycube of genus " + std::to_string(genus) + " within " +
                        std::to_string(opt.corner_budget) + " corners was found; the smallest has " +
                        std::to_string(result.domain.V.rows()) + " corners (use --corners " +

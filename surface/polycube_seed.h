@@ -19,17 +19,31 @@ struct Frame {
   Eigen::MatrixX3d to_world(const Eigen::MatrixX3d& X) const;
 };
 
+/// How well the surface faces the axes of frame R: the area-weighted mean over its triangles of
+/// max_a |n . R e_a| (1 when every triangle faces an axis, about 0.83 for a sphere in any frame).
+double axis_alignment(const TriMesh& surface, const Eigen::Matrix3d& R);
+
 /// Centres the bounding box at the origin with its longest side 1; with `align`, first rotates the
 /// principal axes of the surface (area-weighted second moments of its triangles) onto the
-/// coordinate axes, the largest along x. A voxel polycube of a shape that is not aligned with the
-/// axes zigzags.
+/// coordinate axes, the largest along x, unless the surface is a part modelled along the input's
+/// own axes: axis_alignment() at least kPartAlignment there and higher than in the principal frame
+/// (fandisk 0.961 in its own frame, 0.869 in the principal one; hex mesh at 10,000 cells: 14
+/// inverted instead of 48). Organic shapes score 0.83-0.90 in either frame, and their own frame,
+/// although often a little higher, gave worse hex meshes (spot mean scaled Jacobian 0.829 instead
+/// of 0.876, bunny Hausdorff 0.099 instead of 0.078). A voxel polycube of a shape that is not
+/// aligned with the axes zigzags.
 Frame normalizing_frame(const TriMesh& surface, bool align);
+inline constexpr double kPartAlignment = 0.95;
 
 struct PolycubeSeedOptions {
   int corner_budget = 60;  ///< at most this many polycube corners
   bool align = true;       ///< rotate to principal axes first
   int max_cells = 48;      ///< finest uniform grid tried, in cells along the longest side
   bool simplify = true;    ///< remove lattice planes when no uniform grid fits the budget
+  /// When even simplification cannot meet the budget: false throws; true takes the polycube with
+  /// the fewest corners reached (the hex stage, where the budget is a means, not the goal:
+  /// 3holes needs 64 corners, fertility 234).
+  bool exceed_budget = false;
 };
 
 struct PolycubeSeed {
@@ -44,7 +58,8 @@ struct PolycubeSeed {
 
 /// @param genus  the genus the polycube must have (the surface's)
 /// @throws MeshingError when no grid up to max_cells keeps the genus as one closed 2-manifold, or
-///         when the budget cannot be met (the message gives the smallest corner count reached).
+///         when the budget cannot be met and !opt.exceed_budget (the message gives the smallest
+///         corner count reached).
 PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeedOptions& opt = {});
 
 }  // namespace polyhex

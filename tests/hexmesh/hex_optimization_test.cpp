@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/exact_geometry.h"
 #include "hexmesh/hex_quality.h"
 #include "support/test_support.h"
 
@@ -52,6 +53,55 @@ TEST(UntangleHexes, FoldedInteriorIsUntangledWithTheBoundaryFixed) {
 TEST(UntangleHexes, RejectsRolesOfTheWrongSize) {
   HexMesh grid = test::hex_grid(2);
   EXPECT_THROW(untangle_hexes(grid, std::vector<VertexRole>(3, VertexRole::Free)), InvalidInput);
+}
+
+}  // namespace
+}  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+TEST(ReleaseInverted, FreesTheSurfaceVertexThatLocksInvertedHexes) {
+  const int n = 3;
+  HexMesh grid = test::hex_grid(n);
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
+  // Roles as the pipeline gives them: box edges and corners fixed, the other boundary vertices on the surface.
+  std::vector<VertexRole> roles(grid.V.rows(), VertexRole::Free);
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
+    int on_sides = 0;
+    for (int a = 0; a < 3; ++a) on_sides += grid.V(v, a) == 0 || grid.V(v, a) == n;
+    if (on_sides > 0) roles[v] = on_sides == 1 ? VertexRole::OnSurface : VertexRole::Fixed;
+  }
+  // A top vertex slid on the surface past its neighbour: the hexes below it fold, and untangling
+  // the Free vertices alone cannot unfold them.
+  const int top = vertex(n, 1, 1, n);
+  grid.V.row(top) << 2.6, 1.2, n;
+  untangle_hexes(grid, roles);
+  const long locked = (scaled_jacobians(grid).array() <= 0).count();
+  ASSERT_GT(locked, 0);
+  const Release r = release_inverted(grid, roles, box);
+  EXPECT_TRUE(r.kept);
+  EXPECT_EQ(r.inverted_before, locked);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_EQ((scaled_jacobians(grid).array() <= 0).count(), 0);
+  EXPECT_GE(r.freed, 1);
+  EXPECT_NEAR(grid.V(top, 2), n, 1e-9);  // back on the top face
+  const SurfaceProjector projector(box);
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
+    if (roles[v] == VertexRole::Free) continue;
+    EXPECT_LE((projector.closest(grid.V.row(v).transpose()) - grid.V.row(v).transpose()).norm(), 1e-9) << v;
+  }
+}
+
+TEST(ReleaseInverted, LeavesAMeshWithoutInvertedHexesAlone) {
+  HexMesh grid = test::hex_grid(2);
+  const HexMesh before = grid;
+  const Release r = release_inverted(grid, std::vector<VertexRole>(grid.V.rows(), VertexRole::Fixed),
+                                     test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(2)));
+  EXPECT_FALSE(r.kept);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_TRUE(grid.V == before.V);
+  EXPECT_THROW(release_inverted(grid, {}, test::box_surface()), InvalidInput);
 }
 
 }  // namespace

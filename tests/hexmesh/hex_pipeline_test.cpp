@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "core/error.h"
 #include "core/exact_geometry.h"
 #include "examples/example_solids.h"
 #include "io/surface_io.h"
@@ -91,6 +92,46 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
   EXPECT_LT(r.hausdorff_relative, 0.01);
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+// The bundled example: a CAD-like bracket of genus 2, modelled along its axes, which its polycube
+// keeps (frame "input axes"); at 100 corners its polycube needs no simplification.
+TEST(HexPipeline, BracketExampleGivesAValidHexMesh) {
+  const TriMesh s = make_example("bracket", {});
+  HexPipelineOptions opt;
+  opt.corner_budget = 100;
+  opt.cells = 5000;
+  const HexPipelineResult r = hex_pipeline(s, 2, opt);
+  summary("bracket", s, r);
+  EXPECT_TRUE(r.surface.seed.frame.R.isIdentity());
+  EXPECT_EQ(r.surface.seed.planes_removed, 0);
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.mean, 0.85);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_LT(r.hausdorff_relative, 0.01);
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.02);
+}
+
+// Over the corner budget (3holes, genus 3, needs 64): the hex stage takes the fewest corners found.
+TEST(HexPipeline, ThreeHolesExceedsTheCornerBudget) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("3holes.off"));
+  HexPipelineOptions opt;
+  opt.cells = 3000;
+  const HexPipelineResult r = hex_pipeline(s, 3, opt);
+  summary("3holes", s, r);
+  EXPECT_GT(r.surface.seed.domain.V.rows(), opt.corner_budget);
+  EXPECT_EQ(r.surface.seed.domain.genus, 3);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_EQ(r.quality.inverted, 0);
+  opt.strict_budget = true;
+  EXPECT_THROW(hex_pipeline(s, 3, opt), MeshingError);
 }
 
 }  // namespace

@@ -32,6 +32,23 @@ TEST(PolycubeSeed, FrameNormalizesAndAlignsWithPrincipalAxes) {
   EXPECT_NEAR(f.R.determinant(), 1.0, 1e-12);
 }
 
+TEST(PolycubeSeed, AnAxisAlignedPartKeepsItsOwnAxes) {
+  // A rounded L: all but its rounded edges face an axis; its principal axes are tilted by the asymmetry.
+  const TriMesh lblock = make_example("lblock", {48});
+  Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  EXPECT_GT(axis_alignment(lblock, identity), kPartAlignment);
+  const Frame f = normalizing_frame(lblock, true);
+  EXPECT_TRUE(f.R.isIdentity()) << f.R;
+  // Rotated, the L's own axes are no longer the input's: the principal frame is better aligned.
+  TriMesh turned = lblock;
+  turned.V = lblock.V * rotation().transpose();
+  const Frame g = normalizing_frame(turned, true);
+  EXPECT_FALSE(g.R.isIdentity());
+  EXPECT_GT(axis_alignment(turned, g.R), axis_alignment(turned, identity));
+  // A sphere faces every direction alike.
+  EXPECT_NEAR(axis_alignment(test::sphere_surface(5), identity), axis_alignment(test::sphere_surface(5), rotation()), 0.01);
+}
+
 TEST(PolycubeSeed, RotatedBoxAndSphereBecomeCubes) {
   TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 2, 1));
   box.V = box.V * rotation().transpose();
@@ -73,6 +90,25 @@ TEST(PolycubeSeed, ExamplesFitOrSayWhatWouldFit) {
   expect_seed_or_refusal("torus", make_example("torus", {48}), 1, 60, true);
   expect_seed_or_refusal("torus", make_example("torus", {48}), 1, 20, false);  // a genus-1 polycube has 32 or more
   expect_seed_or_refusal("bracket", make_example("bracket", {48}), 2, 60, false);
+}
+
+TEST(PolycubeSeed, ExceedingTheBudgetTakesTheFewestCornersFound) {
+  const TriMesh torus = make_example("torus", {48});
+  PolycubeSeedOptions opt;
+  opt.corner_budget = 20;  // a genus-1 polycube has 32 or more
+  EXPECT_THROW(seed_polycube(torus, 1, opt), MeshingError);
+  opt.exceed_budget = true;
+  const PolycubeSeed seed = seed_polycube(torus, 1, opt);
+  EXPECT_GE(seed.domain.V.rows(), 32);
+  EXPECT_EQ(quad_genus(seed.domain.Q), 1);
+  // The fewest: no more corners than the seed refused with the strict budget names.
+  opt.exceed_budget = false;
+  try {
+    seed_polycube(torus, 1, opt);
+  } catch (const MeshingError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(std::stoi(msg.substr(msg.find("the smallest has ") + 17)), seed.domain.V.rows());
+  }
 }
 
 TEST(PolycubeSeed, RealMeshesFitOrSayWhatWouldFit) {
