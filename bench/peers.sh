@@ -39,6 +39,18 @@ EOF
   timed "$TMP/gmsh.out" "$TMP/gmsh.err" timeout 600 gmsh "$TMP/g.geo" -3 -o "$4" -format msh4
 }
 
+# The hexes of Gmsh's $1 without the nodes no hex uses (Gmsh keeps the reparametrization's
+# nodes, some far off, which would count in the Hausdorff distance), as VTU $2.
+gmsh_clean() {
+  "$PY" -c '
+import sys, meshio, numpy as np
+m = meshio.read(sys.argv[1])
+H = np.concatenate([c.data for c in m.cells if c.type == "hexahedron"]) if any(c.type == "hexahedron" for c in m.cells) else None
+if H is None or len(H) == 0: sys.exit(1)
+used = np.unique(H); remap = -np.ones(len(m.points), dtype=np.int64); remap[used] = np.arange(len(used))
+meshio.write(sys.argv[2], meshio.Mesh(m.points[used], [("hexahedron", remap[H])]))' "$1" "$2"
+}
+
 gmsh_rows=()
 models=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
 for name in $models; do
@@ -51,25 +63,31 @@ for name in $models; do
     prow="exit $STATUS | - | - | - | - | $WALL | $RSS"
     target=$((CELLS * 137 / 100))  # the hex count of --cells with padding, as measured on bunny
   fi
-  # Gmsh: a first run at 1/20 of the diagonal, then the size scaled to the target hex count.
+  # Gmsh: a first run at 1/20 of the diagonal, then the size scaled to the target hex count
+  # (up to 3 more runs, until within 15%).
   "$PY" -c '
 import sys, vtk
 sys.path.insert(0, sys.argv[3])
 import hexcheck
-w = vtk.vtkSTLWriter(); w.SetFileName(sys.argv[2]); w.SetInputData(hexcheck.read_surface(sys.argv[1])); w.SetFileTypeToBinary(); w.Write()
-b = hexcheck.read_surface(sys.argv[1]).GetBounds()
+s = hexcheck.read_surface(sys.argv[1])
+w = vtk.vtkSTLWriter(); w.SetFileName(sys.argv[2]); w.SetInputData(s); w.SetFileTypeToBinary(); w.Write()
+b = s.GetBounds()
 print(((b[1]-b[0])**2 + (b[3]-b[2])**2 + (b[5]-b[4])**2) ** 0.5)' "$m" "$TMP/s.stl" "$SHARED/checks" > "$TMP/diag"
   size=$("$PY" -c "print(float(open('$TMP/diag').read()) / 20)")
-  gmsh_hex "$m" "$TMP/s.stl" "$size" "$TMP/g.msh"
-  grow="exit $STATUS (gmsh) | - | - | - | - | - | -"
-  if [ "$STATUS" = 0 ] && [ -s "$TMP/g.msh" ]; then
-    first=$("$PY" "$CHECK" "$TMP/g.msh" | "$PY" -c 'import json,sys; print(json.load(sys.stdin)["cells"])' || echo 0)
-    if [ "$first" -gt 0 ]; then
-      size=$("$PY" -c "print($size * ($first / $target) ** (1 / 3))")
-      gmsh_hex "$m" "$TMP/s.stl" "$size" "$TMP/g.msh"
-      if [ "$STATUS" = 0 ]; then grow="$(quality "$TMP/g.msh" "$m") | $WALL | $RSS"; fi
+  grow=""
+  for trial in 1 2 3 4; do
+    gmsh_hex "$m" "$TMP/s.stl" "$size" "$TMP/g.msh"
+    if [ "$STATUS" != 0 ] || ! gmsh_clean "$TMP/g.msh" "$TMP/g.vtu"; then
+      why=$(cat "$TMP/gmsh.out" "$TMP/gmsh.err" | grep -m1 '^Error' | sed 's/|/\\|/g' | cut -c1-80)
+      grow="exit $STATUS: ${why:-no hexes} | - | - | - | - | - | -"
+      break
     fi
-  fi
+    count=$("$PY" "$CHECK" "$TMP/g.vtu" | "$PY" -c 'import json,sys; print(json.load(sys.stdin)["cells"])')
+    grow="$(quality "$TMP/g.vtu" "$m") | $WALL | $RSS"
+    ok=$("$PY" -c "print(int(abs($count / $target - 1) <= 0.15))")
+    [ "$ok" = 1 ] && break
+    size=$("$PY" -c "print($size * ($count / $target) ** (1 / 3))")
+  done
   gmsh_rows+=("| $name | polyhex | $prow |" "| | Gmsh | $grow |")
   printf '%s\n' "${gmsh_rows[-2]}" "${gmsh_rows[-1]}" >&2
 done

@@ -233,6 +233,21 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const T
   HexMesh trial = mesh;
   store(trial);
   project_back(trial, freed, mesh.V, surface);  // not across a thin part
+  // A freed vertex that slid farther than its edges are long uncovers the surface it left (horse at
+  // 10,000 cells: Hausdorff 0.090 of the diagonal with this bound at 1 and 1.5 edge lengths, 0.168
+  // at 2 and without it). Too tight, it keeps hexes inverted (goathead 3 at 1, 1 at 2; the sphere
+  // of the tests 4 at 1, 0 at 1.5).
+  for (int v : freed) {
+    double edge = 0;
+    int count = 0;
+    for (int h : hexes[v])
+      for (const auto& e : kHexEdges)
+        if (mesh.H(h, e[0]) == v || mesh.H(h, e[1]) == v) {
+          edge += (mesh.V.row(mesh.H(h, e[0])) - mesh.V.row(mesh.H(h, e[1]))).norm();
+          ++count;
+        }
+    if ((trial.V.row(v) - mesh.V.row(v)).norm() > opt.max_slide * edge / std::max(count, 1)) return false;
+  }
   load(trial);
   untangle_hexes(part, second, opt.untangle);  // the interior follows the freed vertices' new positions
   store(trial);

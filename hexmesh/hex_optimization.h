@@ -67,6 +67,7 @@ class HexUntangler {
 
 struct ReleaseOptions {
   int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them
+  double max_slide = 1.5;   ///< a freed vertex may end at most this many of its mean edge lengths from where it was
   UntangleOptions untangle; ///< of each of the two untangles of the region
 };
 
@@ -82,7 +83,8 @@ struct Release {
 /// hexes in the region around it (opt.rings of hexes; everything outside stays), untangles the
 /// region, puts the freed vertices back on `surface` near where they were (project_back()),
 /// untangles the region's Free vertices again with the freed ones held on the surface, and keeps
-/// the result only when fewer of the region's hexes are inverted. Local, so its cost does not grow
+/// the result only when fewer of the region's hexes are inverted and no freed vertex slid farther
+/// than opt.max_slide of its edge length. Local, so its cost does not grow
 /// with the mesh.
 /// @param roles  #mesh.V
 /// @throws InvalidInput if roles does not have #V entries

@@ -90,9 +90,10 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   t_untangle = std::chrono::steady_clock::now();
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
-  // Corners locked by surface vertices are left to smooth() and release_inverted(): on 3holes the
-  // last inverted corner stayed through 4 more outer iterations (10 s) and smooth() then fixed it.
-  hex_untangle.max_stalled_outer = 1;
+  // Corners locked by surface vertices are left to smooth() and release_inverted(). Stopping at the
+  // first stalled outer iteration saved 5 s on 3holes but lowered the mean scaled Jacobian
+  // (Max-Planck 0.866 -> 0.851, spot 0.876 -> 0.869): the outer iterations also shape the hexes.
+  hex_untangle.max_stalled_outer = 3;
   r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);

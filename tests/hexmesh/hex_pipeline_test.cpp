@@ -64,8 +64,8 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 2000);
   EXPECT_EQ(r.quality.inverted, 0) << "padding and guarded smoothing leave no inverted hex";
-  EXPECT_GT(r.quality.min, 0.2);   // measured 0.307 (Algorithm 1, one round; releasing locked surface vertices)
-  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.903
+  EXPECT_GT(r.quality.min, 0.2);   // measured 0.333 (Algorithm 1, one round; local release of locked surface vertices)
+  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.873 (0.903 when the release re-untangled the whole mesh)
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
 }
