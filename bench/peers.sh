@@ -16,12 +16,15 @@ CELLS=${2:-10000}
 PY=/usr/bin/python3
 CHECK="$SHARED/checks/hexcheck.py"
 
-# "hexes | min | mean | inverted | Hausdorff" of a hex mesh against its surface
+# "hexes | min | mean | inverted | Hausdorff" of a hex mesh against its surface (Gmsh 4.8's
+# subdivision leaves some nodes at 1e21, used by its hexes, when a reparametrized surface fails:
+# such a Hausdorff distance is printed as is)
 quality() {
   "$PY" "$CHECK" "$1" --surface "$2" | "$PY" -c '
 import json, sys
 d = json.load(sys.stdin)
-print("%d | %.3f | %.3f | %d | %.4f" % (d["cells"], d["min_sj"], d["mean_sj"], d["inverted"], d["hausdorff_rel"]))'
+h = d["hausdorff_rel"]
+print("%d | %.3f | %.3f | %d | %s" % (d["cells"], d["min_sj"], d["mean_sj"], d["inverted"], "%.4f" % h if h < 10 else "%.1e" % h))'
 }
 
 # Gmsh's subdivision hex mesh of surface $1 (STL in $2) at size $3 into $4
