@@ -91,8 +91,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
   // Corners locked by surface vertices are left to smooth() and release_inverted(). Stopping at the
-  // first stalled outer iteration saved 5 s on 3holes but lowered the mean scaled Jacobian
-  // (Max-Planck 0.866 -> 0.851, spot 0.876 -> 0.869): the outer iterations also shape the hexes.
+  // first stalled outer iteration instead saved 5 s on 3holes (its mean scaled Jacobian and spot's
+  // unchanged, 0.851 and 0.869); not adopted without a measure over all meshes.
   hex_untangle.max_stalled_outer = 3;
   r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
   r.seconds_untangle_hexes = seconds_since(t_untangle);

@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
 # The README's first command: install what is needed, build, and run the main job on a bundled
-# example. Until the hex stage lands, the main job validates the generated example surface.
+# example: the generated bracket (genus 2) validated and meshed with hexes by the whole pipeline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh -DPOLYHEX_BUILD_TESTS=OFF
 mkdir -p out
 ./build/apps/polyhex example bracket -o out/bracket.obj
-./build/apps/polyhex example bracket -o out/bracket.vtp
 ./build/apps/polyhex check out/bracket.obj
+# 100 corners: the bracket's polycube needs 96 unsimplified (at 60 it is simplified and coarse).
+./build/apps/polyhex hex out/bracket.obj -o out/bracket_hex.vtu --corners 100 \
+  --report out/bracket_report.json --surface-quads out/bracket_quads.vtp --keep out/bracket_stages
+./build/apps/polyhex quality out/bracket_hex.vtu
 cat <<MSG
 
-Result: $(pwd)/out/bracket.obj (and out/bracket.vtp for ParaView).
-Open it in ParaView: paraview $(pwd)/out/bracket.vtp   (or File > Open, then Apply)
+Result: $(pwd)/out/bracket_hex.vtu (all-hex mesh, cell data scaled_jacobian), its boundary quads
+out/bracket_quads.vtp, the report out/bracket_report.json, and the stages (polycube domain,
+surface map, tets) in out/bracket_stages/.
+Open it in ParaView: paraview $(pwd)/out/bracket_hex.vtu   (or File > Open, then Apply; colour by
+scaled_jacobian)
 MSG
