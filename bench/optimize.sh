@@ -3,7 +3,7 @@
 # (genus 0), 20 and 60, as its Table 3-3: triangles, corners, angle and area distortion before and
 # after, T1 (domain optimization) and T2 (corner optimization) seconds, and the verdict of
 # ../shared/checks/mapcheck.py on the final map; then its Table 3-4: alpha 0.1 .. 1.5 on one model.
-#   bash bench/optimize.sh [OUT.md] [ALPHA_MODEL] [ALPHA_BUDGET]
+#   bash bench/optimize.sh [OUT.md] [ALPHA_MODEL] [ALPHA_BUDGET]   (models: POLYHEX_BENCH_MODELS, default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . bench/lib.sh
@@ -22,8 +22,9 @@ row = [r["polycube"]["corners"], "%.3f" % s["initial"]["angle_distortion"], "%.3
 if c is not None: row.append("valid" if c["valid"] else "INVALID")
 print(" | ".join(str(x) for x in row))'
 rows=()
-for m in "$SHARED"/meshes/*.obj "$SHARED"/meshes/*.off; do
-  name=$(basename "$m")
+models=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
+for name in $models; do
+  m="$SHARED/meshes/$name"
   info=$("$BIN" --quiet check --json "$m")
   genus=$(echo "$info" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["genus"])')
   tris=$(echo "$info" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["triangles"])')
