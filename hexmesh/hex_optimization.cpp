@@ -115,25 +115,26 @@ Padding pad(const HexMesh& mesh, double depth) {
   return out;
 }
 
-HexUntangler::HexUntangler(const HexMesh& mesh, const std::vector<VertexRole>& roles) : H_(mesh.H) {
+HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
   if (roles.size() != static_cast<size_t>(mesh.V.rows()))
     throw InvalidInput("untangle_hexes: " + std::to_string(roles.size()) + " roles for " +
                        std::to_string(mesh.V.rows()) + " vertices");
-  fixed_.assign(roles.size(), 1);
+  HexUntangling out;
+  std::vector<char> fixed(roles.size(), 1);
   std::vector<int> index(roles.size(), -1);
   int free_count = 0;
   for (size_t v = 0; v < roles.size(); ++v)
     if (roles[v] == VertexRole::Free) {
-      fixed_[v] = 0;
+      fixed[v] = 0;
       index[v] = free_count++;
     }
-  if (free_count == 0) return;
+  if (free_count == 0) return out;
   // Graph Laplacian of the hex edges over the free vertices (each edge counted once per hex it
   // is in), positive definite because every free vertex is linked to a fixed one.
   std::vector<Eigen::Triplet<double>> triplets;
-  for (Eigen::Index h = 0; h < H_.rows(); ++h)
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
     for (const auto& e : kHexEdges) {
-      const int a = index[static_cast<size_t>(H_(h, e[0]))], b = index[static_cast<size_t>(H_(h, e[1]))];
+      const int a = index[static_cast<size_t>(mesh.H(h, e[0]))], b = index[static_cast<size_t>(mesh.H(h, e[1]))];
       if (a >= 0) triplets.emplace_back(a, a, 1.0);
       if (b >= 0) triplets.emplace_back(b, b, 1.0);
       if (a >= 0 && b >= 0) {
@@ -143,16 +144,7 @@ HexUntangler::HexUntangler(const HexMesh& mesh, const std::vector<VertexRole>& r
     }
   Eigen::SparseMatrix<double> L(free_count, free_count);
   L.setFromTriplets(triplets.begin(), triplets.end());
-  solver_ = std::make_unique<CholeskySolver>(L);
-}
-
-HexUntangler::~HexUntangler() = default;
-
-HexUntangling HexUntangler::run(HexMesh& mesh, const UntangleOptions& opt) const {
-  HexUntangling out;
-  if (!solver_) return out;
-  if (mesh.H.rows() != H_.rows() || static_cast<size_t>(mesh.V.rows()) != fixed_.size())
-    throw InvalidInput("untangle_hexes: the mesh is not the one the untangler was built for");
+  const CholeskySolver solver(L);
   const Eigen::Index nh = mesh.H.rows();
   Eigen::MatrixX4i tets(8 * nh, 4);
   std::vector<Eigen::Matrix3d> reference(static_cast<size_t>(8 * nh));
@@ -165,17 +157,13 @@ HexUntangling HexUntangler::run(HexMesh& mesh, const UntangleOptions& opt) const
       reference[static_cast<size_t>(8 * h + c)] = length * Eigen::Matrix3d::Identity();
     }
   }
-  const Preconditioner precondition = [&](Eigen::VectorXd& g) { solver_->solve_interleaved(g); };
-  const UntangleResult r = untangle(tets, reference, mesh.V, fixed_, opt, precondition);
+  const Preconditioner precondition = [&](Eigen::VectorXd& g) { solver.solve_interleaved(g); };
+  const UntangleResult r = untangle(tets, reference, mesh.V, fixed, opt, precondition);
   mesh.V = r.image;
   out.inverted_before = r.inverted_before;
   out.inverted_after = r.inverted_after;
   out.iterations = r.iterations;
   return out;
-}
-
-HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
-  return HexUntangler(mesh, roles).run(mesh, opt);
 }
 
 namespace {

@@ -1,6 +1,5 @@
 #pragma once
 // Improving a pulled-back hex mesh: a padding layer along the boundary and quality-guarded smoothing.
-#include <memory>
 #include <vector>
 
 #include "core/mesh.h"
@@ -30,7 +29,6 @@ struct SmoothingOptions {
 };
 
 class SurfaceProjector;
-class CholeskySolver;
 
 /// Vertex roles in smoothing.
 enum class VertexRole : char { Free, Fixed, OnSurface };
@@ -48,22 +46,6 @@ struct HexUntangling {
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {});
-
-/// untangle_hexes() for one connectivity and one set of roles, run as often as needed: it owns the
-/// factorization of the graph Laplacian, so runs after the first factorize nothing.
-class HexUntangler {
- public:
-  /// @throws InvalidInput if roles does not have #V entries
-  HexUntangler(const HexMesh& mesh, const std::vector<VertexRole>& roles);
-  ~HexUntangler();
-  /// @throws InvalidInput if `mesh` does not have the connectivity and vertex count given at construction
-  HexUntangling run(HexMesh& mesh, const UntangleOptions& opt = {}) const;
-
- private:
-  HexArray H_;
-  std::vector<char> fixed_;
-  std::unique_ptr<CholeskySolver> solver_;
-};
 
 struct ReleaseOptions {
   int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them

@@ -27,8 +27,8 @@ double axis_alignment(const TriMesh& surface, const Eigen::Matrix3d& R);
 /// principal axes of the surface (area-weighted second moments of its triangles) onto the
 /// coordinate axes, the largest along x, unless the surface is a part modelled along the input's
 /// own axes: axis_alignment() at least kPartAlignment there and higher than in the principal frame
-/// (fandisk 0.961 in its own frame, 0.869 in the principal one; hex mesh at 10,000 cells: 14
-/// inverted instead of 48). Organic shapes score 0.83-0.90 in either frame, and their own frame,
+/// (fandisk 0.961 in its own frame, 0.869 in the principal one; hex mesh at 10,000 cells: 24
+/// inverted instead of 48, bench/peers.md). Organic shapes score 0.83-0.90 in either frame, and their own frame,
 /// although often a little higher, gave worse hex meshes (spot mean scaled Jacobian 0.829 instead
 /// of 0.876, bunny Hausdorff 0.099 instead of 0.078). A voxel polycube of a shape that is not
 /// aligned with the axes zigzags.
