@@ -81,7 +81,7 @@ class LocalSurface {
 struct BoundaryStar {
   Eigen::MatrixX4i B;
   std::vector<std::vector<int>> quads, neighbours;
-  explicit BoundaryStar(const HexMesh& mesh) : B(hex_boundary(mesh.H)), quads(mesh.V.rows()), neighbours(mesh.V.rows()) {
+  BoundaryStar(const HexArray& H, Eigen::Index vertices) : B(hex_boundary(H)), quads(vertices), neighbours(vertices) {
     for (Eigen::Index q = 0; q < B.rows(); ++q)
       for (int k = 0; k < 4; ++k) {
         const int v = B(q, k);
@@ -109,20 +109,34 @@ struct BoundaryStar {
 
 }  // namespace
 
-void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from, const TriMesh& surface) {
-  if (from.rows() != mesh.V.rows())
-    throw InvalidInput("project_back: " + std::to_string(from.rows()) + " positions for " + std::to_string(mesh.V.rows()) +
-                       " vertices");
-  const BoundaryStar star(mesh);
-  const LocalSurface local(surface);
-  const SurfaceProjector projector(surface);
+struct BoundaryProjector::Impl {
+  Impl(const TriMesh& surface, const HexArray& H, Eigen::Index vertices)
+      : local(surface), projector(surface), star(H, vertices), vertex_count(vertices) {}
+  LocalSurface local;
+  SurfaceProjector projector;
+  BoundaryStar star;
+  Eigen::Index vertex_count;
+};
+
+BoundaryProjector::BoundaryProjector(const TriMesh& surface, const HexMesh& mesh)
+    : impl_(std::make_unique<Impl>(surface, mesh.H, mesh.V.rows())) {}
+
+BoundaryProjector::~BoundaryProjector() = default;
+
+void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from) const {
+  if (mesh.V.rows() != impl_->vertex_count || from.rows() != mesh.V.rows())
+    throw InvalidInput("project_back: " + std::to_string(mesh.V.rows()) + " vertices and " +
+                       std::to_string(from.rows()) + " positions for a projector built for " +
+                       std::to_string(impl_->vertex_count));
+  const BoundaryStar& star = impl_->star;
   const Eigen::MatrixX3d moved = mesh.V;
   for (int v : vertices) {
-    if (star.quads[v].empty()) throw InvalidInput("project_back: vertex " + std::to_string(v) + " is not on the boundary");
+    if (v < 0 || v >= mesh.V.rows() || star.quads[v].empty())
+      throw InvalidInput("project_back: vertex " + std::to_string(v) + " is not on the boundary");
     const Eigen::Vector3d x0 = from.row(v).transpose(), p = moved.row(v).transpose();
-    const int f0 = projector.closest_face(x0);
+    const int f0 = impl_->projector.closest_face(x0);
     const double reach = 2 * (p - x0).norm() + star.mean_edge(from, v);
-    mesh.V.row(v) = local.project(p, f0, x0, reach, star.side(from, v)).first.transpose();
+    mesh.V.row(v) = impl_->local.project(p, f0, x0, reach, star.side(from, v)).first.transpose();
   }
 }
 

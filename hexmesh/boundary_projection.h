@@ -1,18 +1,33 @@
 #pragma once
 // Putting boundary vertices of a hex mesh that moved off the input surface back on it, near where
 // they were: the globally closest surface point can lie across a thin part (an ear, a horn).
+#include <memory>
 #include <vector>
 
 #include "core/mesh.h"
 
 namespace polyhex {
 
-/// Puts the given boundary vertices of `mesh`, moved off the surface from their positions in
-/// `from` (on it), at the closest point of the surface among the triangles reached from the
-/// triangle under `from` through triangles within reach of it (twice the move plus the mean
-/// boundary edge), whose normal faces the side of the vertex's boundary quads.
-/// @param from  #mesh.V positions, on the surface for the given vertices
-/// @throws InvalidInput if `from` does not have #mesh.V rows or a vertex is not on the boundary
-void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from, const TriMesh& surface);
+/// Owns what projecting back needs, built once: the surface's AABB tree and triangle adjacency,
+/// and the boundary quads of one hex connectivity.
+class BoundaryProjector {
+ public:
+  /// @param surface  kept by reference: it must outlive the projector
+  /// @param mesh     the connectivity project_back() works on (checked by its vertex count)
+  BoundaryProjector(const TriMesh& surface, const HexMesh& mesh);
+  ~BoundaryProjector();
+  /// Puts the given boundary vertices of `mesh`, moved off the surface from their positions in
+  /// `from` (on it), at the closest point of the surface among the triangles reached from the
+  /// triangle under `from` through triangles within reach of it (twice the move plus the mean
+  /// boundary edge), whose normal faces the side of the vertex's boundary quads.
+  /// @param from  #mesh.V positions, on the surface for the given vertices
+  /// @throws InvalidInput if the sizes are not the ones given at construction or a vertex is not
+  ///         on the boundary
+  void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace polyhex

@@ -169,7 +169,7 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
 namespace {
 
 // One release of the region around hex `seed`; true when it lowered the inverted count (sj updated).
-bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface, const ReleaseOptions& opt,
+bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const BoundaryProjector& surface, const ReleaseOptions& opt,
                     const std::vector<std::vector<int>>& hexes, int seed, Eigen::VectorXd& sj, int& freed_count) {
   // The region: rings of hexes sharing a vertex, grown from the seed.
   std::vector<int> region{seed}, front{seed};
@@ -220,7 +220,7 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const T
   untangle_hexes(part, first, opt.untangle);
   HexMesh trial = mesh;
   store(trial);
-  project_back(trial, freed, mesh.V, surface);  // not across a thin part
+  surface.project_back(trial, freed, mesh.V);  // not across a thin part
   // A freed vertex that slid farther than its edges are long uncovers the surface it left (horse at
   // 10,000 cells: Hausdorff 0.090 of the diagonal with this bound at 1 and 1.5 edge lengths, 0.168
   // at 2 and without it). Too tight, it keeps hexes inverted (goathead 3 at 1, 1 at 2; the sphere
@@ -262,9 +262,11 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
   Release out;
   Eigen::VectorXd sj = scaled_jacobians(mesh);
   out.inverted_before = static_cast<int>((sj.array() <= 0).count());
+  if (out.inverted_before == 0) return out;
   const auto hexes = vertex_hexes(mesh);
+  const BoundaryProjector projector(surface, mesh);
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-    if (sj[h] <= 0) out.kept = release_region(mesh, roles, surface, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
+    if (sj[h] <= 0) out.kept = release_region(mesh, roles, projector, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
   out.inverted_after = static_cast<int>((sj.array() <= 0).count());
   return out;
 }

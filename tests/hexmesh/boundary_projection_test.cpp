@@ -27,7 +27,7 @@ TEST(ProjectBack, DoesNotJumpAcrossAThinPart) {
   const Eigen::MatrixX3d from = s.hex.V;
   s.hex.V.row(top) << 0.5, 0.5, -0.003;  // pushed through the slab: the bottom is now closest
   ASSERT_NEAR(SurfaceProjector(s.surface).closest(s.hex.V.row(top).transpose()).z(), 0.0, 1e-12);
-  project_back(s.hex, {top}, from, s.surface);
+  BoundaryProjector(s.surface, s.hex).project_back(s.hex, {top}, from);
   EXPECT_LE((s.hex.V.row(top) - Eigen::RowVector3d(0.5, 0.5, 0.02)).norm(), 1e-12);
 }
 
@@ -38,7 +38,7 @@ TEST(ProjectBack, AShortMoveEndsAtTheClosestPoint) {
   s.hex.V.row(top) << 0.6, 0.45, 0.03;
   s.hex.V.row(side) << 1.004, 0.55, 0.012;
   const HexMesh moved = s.hex;
-  project_back(s.hex, {top, side}, from, s.surface);
+  BoundaryProjector(s.surface, s.hex).project_back(s.hex, {top, side}, from);
   const SurfaceProjector projector(s.surface);
   for (int v : {top, side})
     EXPECT_LE((s.hex.V.row(v).transpose() - projector.closest(moved.V.row(v).transpose())).norm(), 1e-12) << v;
@@ -48,8 +48,11 @@ TEST(ProjectBack, AShortMoveEndsAtTheClosestPoint) {
 
 TEST(ProjectBack, RejectsAnInteriorVertex) {
   Slab s;
-  EXPECT_THROW(project_back(s.hex, {Slab::vertex(1, 1, 1)}, s.hex.V, s.surface), InvalidInput);
-  EXPECT_THROW(project_back(s.hex, {0}, Eigen::MatrixX3d::Zero(3, 3), s.surface), InvalidInput);
+  const BoundaryProjector projector(s.surface, s.hex);
+  EXPECT_THROW(projector.project_back(s.hex, {Slab::vertex(1, 1, 1)}, s.hex.V), InvalidInput);
+  EXPECT_THROW(projector.project_back(s.hex, {0}, Eigen::MatrixX3d::Zero(3, 3)), InvalidInput);
+  HexMesh other = test::hex_grid(1);
+  EXPECT_THROW(projector.project_back(other, {0}, other.V), InvalidInput);
 }
 
 }  // namespace
