@@ -8,8 +8,7 @@ cd "$(dirname "$0")/.."
 OUT=${1:-bench/hex.md}
 CELLS=${2:-10000}
 rows=()
-models=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
-for name in $models; do
+for name in $MODELS; do
   m="$SHARED/meshes/$name"
   timed /dev/null "$TMP/err" timeout 600 "$BIN" --quiet hex "$m" -o "$TMP/$name.vtu" --cells "$CELLS" --corners 60
   if [ "$STATUS" = 0 ]; then

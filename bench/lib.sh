@@ -1,10 +1,12 @@
 # Shared by the benchmark scripts (sourced from the repository root): the binary $BIN, the shared
-# folder $SHARED, a scratch directory $TMP removed on exit, and timed: run a command under GNU
-# time -v and read its wall time and peak memory.
+# folder $SHARED, a scratch directory $TMP removed on exit, the models $MODELS, and timed: run a
+# command under GNU time -v and read its wall time and peak memory.
 #   Usage: timed OUTFILE ERRFILE command...; then $WALL (s), $RSS (MB), $STATUS.
 BIN=${POLYHEX:-build/apps/polyhex}
 SHARED=${POLYHEX_SHARED_DIR:-../shared}
 TMP=$(mktemp -d)
+# The meshes of $SHARED/meshes a benchmark runs on: POLYHEX_BENCH_MODELS (names) or all.
+MODELS=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
 trap 'rm -rf "$TMP"' EXIT
 
 timed() {

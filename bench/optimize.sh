@@ -22,8 +22,7 @@ row = [r["polycube"]["corners"], "%.3f" % s["initial"]["angle_distortion"], "%.3
 if c is not None: row.append("valid" if c["valid"] else "INVALID")
 print(" | ".join(str(x) for x in row))'
 rows=()
-models=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
-for name in $models; do
+for name in $MODELS; do
   m="$SHARED/meshes/$name"
   info=$("$BIN" --quiet check --json "$m")
   genus=$(echo "$info" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["genus"])')

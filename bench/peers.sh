@@ -55,8 +55,7 @@ meshio.write(sys.argv[2], meshio.Mesh(m.points[used], [("hexahedron", remap[H])]
 }
 
 gmsh_rows=()
-models=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
-for name in $models; do
+for name in $MODELS; do
   m="$SHARED/meshes/$name"
   timed /dev/null "$TMP/err" timeout 600 "$BIN" --quiet hex "$m" -o "$TMP/p.vtu" --cells "$CELLS" --corners 60
   if [ "$STATUS" = 0 ]; then
