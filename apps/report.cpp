@@ -70,7 +70,8 @@ nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
   return {{"corner_budget", corner_budget}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"edges", d.E.rows()},
           {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"corners_before_simplification", m.seed.corners_before},
           {"planes_removed", m.seed.planes_removed}, {"volume_error", m.seed.volume_error},
-          {"frame", m.seed.frame.R.isIdentity() ? "input axes" : "principal axes"}};
+          {"frame", m.seed.frame.R.isIdentity() ? "input axes" : "principal axes"},
+          {"seeds_tried", m.seeds_tried}, {"rejected_seeds", m.rejected_seeds}};
 }
 
 nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {

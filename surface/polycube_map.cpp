@@ -22,19 +22,50 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   seed_opt.corner_budget = opt.corner_budget;
   seed_opt.align = opt.align;
   seed_opt.exceed_budget = opt.exceed_budget;
-  out.seed = seed_polycube(surface, genus, seed_opt);
-  out.seconds_domain = seconds_since(t);
-
-  t = std::chrono::steady_clock::now();
+  // The layout of a coarse polycube can fail where a corner projects across a thin part (the
+  // livesu2015 dragon, genus 1: traced at budgets 40 and 70, not at 50, 60, 80); another grid
+  // gives other corners.
+  PolycubeDomain domain;
+  PatchMapResult maps;
+  TriMesh local;
+  for (;;) {
+    t = std::chrono::steady_clock::now();
+    try {
+      out.seed = seed_polycube(surface, genus, seed_opt);
+    } catch (const MeshingError&) {
+      if (out.rejected_seeds.empty()) throw;
+      break;  // no other grid: report why the first seed failed
+    }
+    ++out.seeds_tried;
+    out.seconds_domain += seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    const Frame& frame = out.seed.frame;
+    local = TriMesh{frame.to_local(surface.V), surface.F};
+    domain = out.seed.domain;
+    try {
+      out.layout = trace_layout(local, domain);
+      out.seconds_layout += seconds_since(t);
+      t = std::chrono::steady_clock::now();
+      maps = map_patches(out.layout, domain);
+      out.seconds_map += seconds_since(t);
+      const int flipped = flipped_triangles(out.layout, domain, maps.U), crushed = degenerate_images(out.layout.mesh.F, maps.U);
+      if (flipped == 0 && crushed == 0) break;
+      throw MeshingError("polycube map: " + std::to_string(flipped) + " flipped and " + std::to_string(crushed) +
+                         " crushed triangles (harmonic crowding in a patch that is too small for its part of the "
+                         "surface; a larger --corners budget may help)");
+    } catch (const MeshingError& e) {
+      out.rejected_seeds.push_back("grid of " + std::to_string(out.seed.cells) + " cells: " + e.what());
+    }
+    if (out.seeds_tried >= opt.seed_attempts) break;
+    seed_opt.excluded_cells.push_back(out.seed.cells);
+  }
+  if (out.rejected_seeds.size() == static_cast<size_t>(out.seeds_tried)) {
+    std::string why = out.rejected_seeds.front();
+    if (out.seeds_tried > 1) why += " (and " + std::to_string(out.seeds_tried - 1) + " other voxel grids failed)";
+    throw MeshingError(why);
+  }
   const Frame& frame = out.seed.frame;
-  const TriMesh local{frame.to_local(surface.V), surface.F};
-  PolycubeDomain domain = out.seed.domain;
-  out.layout = trace_layout(local, domain);
-  out.seconds_layout = seconds_since(t);
 
-  t = std::chrono::steady_clock::now();
-  PatchMapResult maps = map_patches(out.layout, domain);
-  out.seconds_map = seconds_since(t);
   // Output coordinates: the domain keeps the input's centre and scale but stays axis-aligned, so
   // its facets face along +-X, +-Y, +-Z as the axis labels say.
   auto to_output = [&](const Eigen::MatrixX3d& X) {

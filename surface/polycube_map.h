@@ -1,6 +1,7 @@
 #pragma once
 // The surface stage end to end: polycube domain under a corner budget, the map f: S -> P, and its
 // optimization (the thesis's Algorithm 1).
+#include <string>
 #include <vector>
 
 #include "core/mesh.h"
@@ -24,11 +25,16 @@ struct PolycubeMapOptions {
   bool optimize_corners = true;
   bool smooth = true;      ///< smooth across patch boundaries after the rounds (smooth_across_edges)
   double max_seconds = 300; ///< safety cap: no corner optimization starts or goes on past it (--optimize-seconds)
+  /// Voxel grids to seed from at most: when the layout of a seed cannot be traced, or its first
+  /// patch maps flip or crush a triangle, the next grid that fits the budget is tried.
+  int seed_attempts = 4;
   CornerOptimizationOptions corners;
 };
 
 struct PolycubeMap {
   PolycubeSeed seed;       ///< the initial domain in the normalized frame (its connectivity is the final one's)
+  int seeds_tried = 0;     ///< voxel grids seeded from, this one included (PolycubeMapOptions::seed_attempts)
+  std::vector<std::string> rejected_seeds;  ///< why each earlier seed failed
   SurfaceLayout layout;    ///< the layout on the normalized surface
   TriMesh surface;         ///< the layout's mesh in input coordinates: input vertices first, unmoved
   Eigen::MatrixX3d domain_V;  ///< the final domain's corners in output coordinates (axis-aligned; input scale and centre)

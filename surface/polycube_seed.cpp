@@ -194,6 +194,7 @@ PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeed
   std::optional<VoxelSet> fitting, coarsest;
   int fitting_n = 0, coarsest_n = 0, over = 0;
   for (int n = 2; n <= opt.max_cells && over < 3; ++n) {
+    if (std::find(opt.excluded_cells.begin(), opt.excluded_cells.end(), n) != opt.excluded_cells.end()) continue;
     auto v = topological_voxels(distance, box, n, genus);
     if (!v) continue;
     const int corners = static_cast<int>(polycube_domain(*v).V.rows());

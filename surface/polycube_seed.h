@@ -3,6 +3,7 @@
 // uniform resolution whose polycube fits the corner budget, or else simplified to the budget by
 // removing lattice planes while the genus holds.
 #include <string>
+#include <vector>
 
 #include "core/mesh.h"
 #include "surface/polycube_domain.h"
@@ -44,6 +45,9 @@ struct PolycubeSeedOptions {
   /// the fewest corners reached (the hex stage, where the budget is a means, not the goal:
   /// 3holes needs 64 corners, fertility 234).
   bool exceed_budget = false;
+  /// Uniform grids (cells along the longest side) not to start from: polycube_map() excludes the
+  /// grid of a seed whose layout could not be traced and seeds again.
+  std::vector<int> excluded_cells;
 };
 
 struct PolycubeSeed {

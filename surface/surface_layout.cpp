@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <map>
@@ -116,13 +117,31 @@ class EditableMesh {
 
 class Tracer {
  public:
-  Tracer(const TriMesh& surface, const PolycubeDomain& d, unsigned seed) : m_(surface), d_(d), seed_(seed) {}
+  Tracer(const TriMesh& surface, const PolycubeDomain& d, unsigned seed, bool check_cuts)
+      : m_(surface), d_(d), seed_(seed), check_cuts_(check_cuts && d.genus > 0) {}
 
   SurfaceLayout run() {
     insert_corners();
     build_rotations();
     paths_.assign(d_.E.rows(), {});
-    for (int e : tracing_order()) trace(e);
+    // An edge whose path would cut the surface otherwise than the edge cuts the domain (around
+    // the wrong side of a handle) waits until the edges traced meanwhile make the cuts agree.
+    std::deque<int> queue;
+    for (int e : tracing_order()) queue.push_back(e);
+    size_t waited = 0;
+    while (!queue.empty()) {
+      const int e = queue.front();
+      queue.pop_front();
+      if (trace(e)) {
+        waited = 0;
+        continue;
+      }
+      if (++waited > queue.size())
+        throw MeshingError("surface layout: every path for polycube edge " + std::to_string(e) + " between corners " +
+                           std::to_string(d_.E(e, 0)) + " and " + std::to_string(d_.E(e, 1)) +
+                           " cuts the surface otherwise than the edge cuts the polycube");
+      queue.push_back(e);
+    }
     SurfaceLayout out;
     out.face_patch = verify();
     out.mesh.V.resize(static_cast<Eigen::Index>(m_.V.size()), 3);
@@ -198,14 +217,20 @@ class Tracer {
 
   // Domain edges around each corner, counter-clockwise seen from outside.
   void build_rotations() {
-    std::map<std::pair<int, int>, int> edge_id;
-    for (Eigen::Index e = 0; e < d_.E.rows(); ++e) edge_id[{d_.E(e, 0), d_.E(e, 1)}] = static_cast<int>(e);
-    auto eid = [&](int a, int b) { return edge_id.at(std::minmax(a, b)); };
+    for (Eigen::Index e = 0; e < d_.E.rows(); ++e) edge_id_[{d_.E(e, 0), d_.E(e, 1)}] = static_cast<int>(e);
+    auto eid = [&](int a, int b) { return edge_id_.at(std::minmax(a, b)); };
     std::vector<std::map<int, int>> next(d_.V.rows());  // at corner c: neighbour corner -> next neighbour corner
     for (Eigen::Index f = 0; f < d_.Q.rows(); ++f)
       for (int k = 0; k < 4; ++k) {
         const int p = d_.Q(f, (k + 3) % 4), c = d_.Q(f, k), n = d_.Q(f, (k + 1) % 4);
         next[c][n] = p;  // for a CCW facet (p, c, n): around c, n then p
+      }
+    left_facet_.assign(d_.E.rows(), -1);
+    right_facet_.assign(d_.E.rows(), -1);
+    for (Eigen::Index f = 0; f < d_.Q.rows(); ++f)
+      for (int k = 0; k < 4; ++k) {
+        const int a = d_.Q(f, k), b = d_.Q(f, (k + 1) % 4);
+        (a < b ? left_facet_ : right_facet_)[eid(a, b)] = static_cast<int>(f);
       }
     rotation_.assign(d_.V.rows(), {});
     for (Eigen::Index c = 0; c < d_.V.rows(); ++c) {
@@ -356,7 +381,10 @@ class Tracer {
     return best;
   }
 
-  void trace(int e) {
+  // Traces edge e; false (nothing traced) when the shortest path and its alternatives all cut
+  // the surface otherwise than the domain. The alternatives avoid the interior of the paths
+  // rejected before them: the way around the other side.
+  bool trace(int e) {
     const int a = corner_vertex_[d_.E(e, 0)], b = corner_vertex_[d_.E(e, 1)];
     std::vector<int> path = shortest(e);
     for (int attempt = 0; path.empty() && attempt < 3; ++attempt) {
@@ -368,18 +396,33 @@ class Tracer {
       throw MeshingError("surface layout: no path for polycube edge " + std::to_string(e) + " between corners " +
                          std::to_string(d_.E(e, 0)) + " and " + std::to_string(d_.E(e, 1)) +
                          " respects the paths already traced");
-    paths_[e] = path;
-    for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_.insert(ukey(path[i], path[i + 1]));
+    std::vector<int> avoided;
+    for (int alternative = 0; !path.empty(); ++alternative) {
+      paths_[e] = path;
+      for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_[ukey(path[i], path[i + 1])] = 2 * e + (path[i] < path[i + 1]);
+      if (!check_cuts_ || traced_ + 1 < d_.V.rows() || cuts_agree(e)) break;
+      for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_.erase(ukey(path[i], path[i + 1]));
+      paths_[e].clear();
+      if (alternative == 2) {
+        path.clear();
+        break;
+      }
+      for (size_t i = 1; i + 1 < path.size(); ++i)
+        if (!blocked_[path[i]]) blocked_[path[i]] = 1, avoided.push_back(path[i]);
+      path = shortest(e);
+    }
+    for (int v : avoided) blocked_[v] = 0;
+    if (path.empty()) return false;
+    ++traced_;
     for (int v : path) blocked_[v] = 1;
     for (int v : path) make_room(v);
+    return true;
   }
 
-  // Patches: triangles connected across non-path edges. Each must be a disk whose boundary runs
-  // through its facet's corners in the facet's order.
-  Eigen::VectorXi verify() const {
+  // Triangles connected across non-path edges: the component of each, and their number.
+  int surface_components(std::vector<int>& component) const {
     const int nf = static_cast<int>(m_.F.size());
-    Eigen::VectorXi patch = Eigen::VectorXi::Constant(nf, -1);
-    std::vector<int> component(nf, -1);
+    component.assign(nf, -1);
     int count = 0;
     for (int s = 0; s < nf; ++s) {
       if (component[s] >= 0) continue;
@@ -397,6 +440,98 @@ class Tracer {
       }
       ++count;
     }
+    return count;
+  }
+
+  // With the path of e just added: the paths cut the surface as the traced edges cut the domain.
+  // Either e joins two sides of one domain region and its path two sides of one surface region,
+  // or e splits a domain region and its path splits a surface region into parts bounded by the
+  // same sides of the same edges. The two sides of the path grow at once, a triangle at a time,
+  // until they meet or one has no more room, so the cost is that of the smaller part. Not checked
+  // (it holds) while the traced edges are the spanning tree, nor on a domain of genus 0, where
+  // every cycle separates both.
+  bool cuts_agree(int e) const {
+    // The domain: facets connected across untraced edges.
+    const int nq = static_cast<int>(d_.Q.rows());
+    auto domain_region = [&](int from) {
+      std::vector<char> in(nq, 0);
+      std::vector<int> stack = {from};
+      in[from] = 1;
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 4; ++k) {
+          const int g_e = edge_id_.at(std::minmax(d_.Q(f, k), d_.Q(f, (k + 1) % 4)));
+          if (!paths_[g_e].empty()) continue;  // a traced edge bounds the region
+          const int g = left_facet_[g_e] == f ? right_facet_[g_e] : left_facet_[g_e];
+          if (!in[g]) in[g] = 1, stack.push_back(g);
+        }
+      }
+      return in;
+    };
+    const std::vector<char> left_region = domain_region(left_facet_[e]);
+    const bool domain_splits = !left_region[right_facet_[e]];
+    // The surface: the two sides of the path grown in turns.
+    const auto& p = paths_[e];
+    const int start[2] = {m_.face_of(p[0], p[1]), m_.face_of(p[1], p[0])};
+    std::vector<char> side(m_.F.size(), 0);
+    std::deque<int> front[2];
+    std::vector<int> part[2];
+    for (int s = 0; s < 2; ++s) side[start[s]] = static_cast<char>(s + 1), front[s].push_back(start[s]), part[s].push_back(start[s]);
+    int exhausted = -1;
+    while (exhausted < 0) {
+      for (int s = 0; s < 2 && exhausted < 0; ++s) {
+        if (front[s].empty()) {
+          exhausted = s;
+          break;
+        }
+        const int f = front[s].front();
+        front[s].pop_front();
+        for (int k = 0; k < 3; ++k) {
+          const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
+          if (path_edges_.count(ukey(u, v))) continue;
+          const int g = m_.face_of(v, u);
+          if (g < 0) continue;
+          if (side[g] == 0) {
+            side[g] = static_cast<char>(s + 1);
+            front[s].push_back(g);
+            part[s].push_back(g);
+          } else if (side[g] != s + 1) {
+            return !domain_splits;  // the sides meet: the path does not split its region
+          }
+        }
+      }
+    }
+    if (!domain_splits) return false;
+    // The part cut off: the sides of the paths around it, against those of the traced edges
+    // around its domain region (left of e for the first side, right for the second).
+    std::set<std::pair<int, int>> around_surface, around_domain;
+    for (int f : part[exhausted])
+      for (int k = 0; k < 3; ++k) {
+        const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
+        auto it = path_edges_.find(ukey(u, v));
+        if (it == path_edges_.end()) continue;
+        const bool forward = (it->second & 1) == (u < v);  // the path runs u -> v: f is on its left
+        around_surface.insert({it->second / 2, forward ? 0 : 1});
+      }
+    const std::vector<char> region = exhausted == 0 ? left_region : domain_region(right_facet_[e]);
+    for (int f = 0; f < nq; ++f) {
+      if (!region[f]) continue;
+      for (int k = 0; k < 4; ++k) {
+        const int g_e = edge_id_.at(std::minmax(d_.Q(f, k), d_.Q(f, (k + 1) % 4)));
+        if (!paths_[g_e].empty()) around_domain.insert({g_e, left_facet_[g_e] == f ? 0 : 1});
+      }
+    }
+    return around_surface == around_domain;
+  }
+
+  // Patches: triangles connected across non-path edges. Each must be a disk whose boundary runs
+  // through its facet's corners in the facet's order.
+  Eigen::VectorXi verify() const {
+    const int nf = static_cast<int>(m_.F.size());
+    Eigen::VectorXi patch = Eigen::VectorXi::Constant(nf, -1);
+    std::vector<int> component;
+    const int count = surface_components(component);
     if (count != d_.Q.rows())
       throw MeshingError("surface layout: the paths cut the surface into " + std::to_string(count) +
                          " patches, the polycube has " + std::to_string(d_.Q.rows()) + " facets");
@@ -459,10 +594,14 @@ class Tracer {
   std::vector<int> corner_vertex_, corner_of_;
   std::vector<char> blocked_;
   std::vector<std::vector<int>> rotation_;
+  std::map<std::pair<int, int>, int> edge_id_;      // domain edge by its corners, smaller first
+  std::vector<int> left_facet_, right_facet_;      // facet with the edge from E(e,0) to E(e,1) in its order, and the other
   std::vector<std::vector<int>> paths_;
-  std::unordered_set<uint64_t> path_edges_;
+  std::unordered_map<uint64_t, int> path_edges_;  // 2 e + 1 if the path of e runs from the smaller end, 2 e if not
   int split_edges_ = 0, split_faces_ = 0;
+  Eigen::Index traced_ = 0;  // edges traced so far
   unsigned seed_;
+  bool check_cuts_;
 };
 
 }  // namespace
@@ -470,15 +609,21 @@ class Tracer {
 SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain, int attempts) {
   // The tracing order decides which paths come first; on surfaces of higher genus an early path
   // can wind around a handle so that a later one finds no room. Another order usually succeeds.
+  // On a domain of higher genus a path can also go around the wrong side of a handle: after the
+  // unchecked orders, the same orders again with every path checked against the domain's cuts
+  // (cuts_agree; a flood fill per edge, so not first: checking first took kitten's polycube, whose
+  // corner optimization traces hundreds of layouts, from 63 to 139 s).
   std::string first_error;
-  for (int a = 0; a < std::max(1, attempts); ++a) {
+  const int orders = std::max(1, attempts);
+  for (int a = 0; a < (domain.genus > 0 ? 2 : 1) * orders; ++a) {
     try {
-      return Tracer(surface, domain, static_cast<unsigned>(a)).run();
+      return Tracer(surface, domain, static_cast<unsigned>(a % orders), a >= orders).run();
     } catch (const MeshingError& e) {
       if (first_error.empty()) first_error = e.what();
     }
   }
-  throw MeshingError(first_error + " (" + std::to_string(std::max(1, attempts)) + " tracing orders tried)");
+  throw MeshingError(first_error + " (" + std::to_string(orders) + " tracing orders tried" +
+                     (domain.genus > 0 ? ", unchecked and checked)" : ")"));
 }
 
 }  // namespace polyhex

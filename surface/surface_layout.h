@@ -21,7 +21,12 @@ struct SurfaceLayout {
 /// of the domain around every corner: a spanning tree first, then the remaining edges, each within
 /// the sectors its corners allow (after Praun et al. 2001). Then checks that every patch is a disk
 /// bounded by its facet's paths in order.
-/// Tries up to `attempts` tracing orders (the first by length, the others perturbed).
+/// Tries up to `attempts` tracing orders (the first by length, the others perturbed). On a domain
+/// of genus > 0 the same orders follow with every path checked as it is traced: it must cut
+/// the surface as its edge cuts the domain (same regions, bounded by the same sides of the same
+/// edges); a path that does not is replaced by one avoiding it, or its edge waits for later.
+/// Without the check the livesu2015 dragon (genus 1) failed at 50, 60 and 80 corners and
+/// fertility (genus 4) at 234.
 /// @throws MeshingError if a path cannot be traced or the layout does not match the domain.
 SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain, int attempts = 8);
 

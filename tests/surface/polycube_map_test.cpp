@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iostream>
 
 #include "core/axis.h"
@@ -111,12 +112,36 @@ TEST(PolycubeMap, RealMeshesAtBudgets) {
         const std::string msg = e.what();
         const auto at = msg.find("the smallest has ");
         ASSERT_NE(at, std::string::npos) << name << " at " << budget << ": " << msg;
-        EXPECT_GT(std::stoi(msg.substr(at + 17)), budget) << msg;
+        const int smallest = std::stoi(msg.substr(at + 17));
+        EXPECT_GT(smallest, budget) << msg;
         EXPECT_GT(genus, 0) << "every genus-0 mesh fits 8 corners (a cube): " << msg;
+        if (budget != 60) continue;
+        // The budget the refusal names works (3holes 64, fertility 234: the layout of fertility's
+        // failed before paths were checked against the domain's cuts).
+        const PolycubeMap m = polycube_map(s, genus, initial_map(smallest));
+        expect_valid_map(std::string(name) + " at " + std::to_string(smallest), s, m);
+        EXPECT_EQ(m.seed.domain.genus, genus);
+        ++maps;
       }
     }
   }
-  EXPECT_GE(maps, 24);  // measured: all 21 genus-0 cases, kitten, rockerarm and two-torus at 60
+  EXPECT_GE(maps, 26);  // measured: all 21 genus-0 cases, kitten, rockerarm and two-torus at 60, 3holes and fertility at their smallest
+}
+
+// Holdouts: the boundaries of the livesu2015 hex meshes, which the seeds were not tuned on. The
+// dragon (genus 1) failed in the layout at 50, 60 and 80 corners before the paths were checked
+// against the domain's cuts.
+TEST(PolycubeMap, DragonOfLivesu2015AtBudgets) {
+  POLYHEX_REQUIRE_SHARED();
+  const std::string path = test::shared_dir() + "/peers/livesu2015/dragon-boundary.off";
+  if (!std::ifstream(path)) GTEST_SKIP() << path << " missing";
+  const TriMesh s = read_surface(path);
+  for (int budget : {50, 60, 80}) {
+    const PolycubeMap m = polycube_map(s, 1, initial_map(budget));
+    expect_valid_map("dragon at " + std::to_string(budget), s, m);
+    EXPECT_EQ(m.seed.domain.genus, 1);
+    EXPECT_LE(m.seed.domain.V.rows(), budget);
+  }
 }
 
 // Algorithm 1: every accepted step lowers the energy, neither distortion rises, the angle

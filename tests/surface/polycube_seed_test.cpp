@@ -49,15 +49,35 @@ TEST(PolycubeSeed, AnAxisAlignedPartKeepsItsOwnAxes) {
   EXPECT_NEAR(axis_alignment(test::sphere_surface(5), identity), axis_alignment(test::sphere_surface(5), rotation()), 0.01);
 }
 
+PolycubeSeedOptions within(int budget) {
+  PolycubeSeedOptions opt;
+  opt.corner_budget = budget;
+  return opt;
+}
+
 TEST(PolycubeSeed, RotatedBoxAndSphereBecomeCubes) {
   TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 2, 1));
   box.V = box.V * rotation().transpose();
   for (const TriMesh& s : {box, make_example("sphere", {48})}) {
-    const PolycubeSeed seed = seed_polycube(s, 0, {8});
+    const PolycubeSeed seed = seed_polycube(s, 0, within(8));
     EXPECT_EQ(seed.domain.V.rows(), 8);
     EXPECT_EQ(seed.domain.Q.rows(), 6);
     EXPECT_EQ(seed.domain.genus, 0);
   }
+}
+
+// The grid a seed started from can be excluded (polycube_map() seeds again when a layout fails):
+// the next seed starts from another grid and still fits the budget with the genus.
+TEST(PolycubeSeed, AnExcludedGridIsNotSeededFrom) {
+  const TriMesh torus = make_example("torus", {48});
+  PolycubeSeedOptions opt;
+  opt.corner_budget = 60;
+  const PolycubeSeed first = seed_polycube(torus, 1, opt);
+  opt.excluded_cells = {first.cells};
+  const PolycubeSeed second = seed_polycube(torus, 1, opt);
+  EXPECT_NE(second.cells, first.cells);
+  EXPECT_EQ(second.domain.genus, 1);
+  EXPECT_LE(second.domain.V.rows(), 60);
 }
 
 // Either a polycube of the genus within the budget, or MeshingError naming a larger corner count.
@@ -65,7 +85,7 @@ void expect_seed_or_refusal(const std::string& name, const TriMesh& s, int genus
   SCOPED_TRACE(name + " budget " + std::to_string(budget));
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const PolycubeSeed seed = seed_polycube(s, genus, {budget});
+    const PolycubeSeed seed = seed_polycube(s, genus, within(budget));
     EXPECT_LE(seed.domain.V.rows(), budget);
     EXPECT_EQ(seed.domain.genus, genus);
     EXPECT_EQ(seed.domain.V.rows() - seed.domain.E.rows() + seed.domain.Q.rows(), 2 - 2 * genus);
