@@ -2,9 +2,16 @@
 
 #include <tetgen.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -23,10 +30,110 @@ std::string tetgen_reason(int code) {
   }
 }
 
+// Bytes through a pipe, all of them (the pipe holds less than a tet mesh).
+void write_all(int fd, const void* data, size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) _exit(3);
+    p += n;
+    size -= static_cast<size_t>(n);
+  }
+}
+
+// TetGen 1.5.0 as Debian builds it keeps its assert()s, and some inputs trip one in the middle of
+// a refinement with Y (fertility's surface map at 234 corners: "tetgen.cxx:11026: locate():
+// Assertion `searchtet->ver != 4' failed", also from the tetgen program with -pq1.4a1.6Y), which
+// aborts the whole process. So TetGen runs in a forked child that sends the mesh back through a
+// pipe; an abort becomes a MeshingError with TetGen's own message.
+RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) {
+  int fd[2];
+  if (::pipe(fd) != 0) throw MeshingError("tetrahedralize: no pipe for TetGen: " + std::string(std::strerror(errno)));
+  std::FILE* messages = std::tmpfile();  // the child's stderr: TetGen's assertion text
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw MeshingError("tetrahedralize: cannot fork for TetGen: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    ::close(fd[0]);
+    if (messages) ::dup2(::fileno(messages), 2);
+    tetgenio out;
+    int status = 0;
+    try {
+      ::tetrahedralize(switches.data(), &in, &out);
+    } catch (int code) {
+      status = code;
+    }
+    write_all(fd[1], &status, sizeof status);
+    if (status == 0) {
+      const int counts[3] = {out.numberofpoints, out.numberoftetrahedra, regions ? out.numberoftetrahedronattributes : 0};
+      write_all(fd[1], counts, sizeof counts);
+      write_all(fd[1], out.pointlist, sizeof(REAL) * 3 * static_cast<size_t>(counts[0]));
+      write_all(fd[1], out.tetrahedronlist, sizeof(int) * 4 * static_cast<size_t>(counts[1]));
+      write_all(fd[1], out.tetrahedronattributelist, sizeof(REAL) * static_cast<size_t>(counts[1]) * static_cast<size_t>(counts[2]));
+    }
+    ::close(fd[1]);
+    _exit(0);  // no destructors or atexit handlers of the parent's state
+  }
+  ::close(fd[1]);
+  std::vector<char> bytes;
+  char chunk[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd[0], chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.insert(bytes.end(), chunk, chunk + n);
+  }
+  ::close(fd[0]);
+  int wait_status = 0;
+  while (::waitpid(pid, &wait_status, 0) < 0 && errno == EINTR) {
+  }
+  std::string said;
+  if (messages) {
+    std::rewind(messages);
+    char line[512];
+    while (std::fgets(line, sizeof line, messages)) said = line;
+    std::fclose(messages);
+    while (!said.empty() && (said.back() == '\n' || said.back() == '\r')) said.pop_back();
+  }
+  if (WIFSIGNALED(wait_status) || !WIFEXITED(wait_status) || WEXITSTATUS(wait_status) != 0)
+    throw MeshingError("tetrahedralize: TetGen aborted" +
+                       (WIFSIGNALED(wait_status) ? " (signal " + std::to_string(WTERMSIG(wait_status)) + ")" : std::string()) +
+                       (said.empty() ? std::string() : ": " + said));
+  size_t at = 0;
+  auto take = [&](void* to, size_t size) {
+    if (at + size > bytes.size()) throw MeshingError("tetrahedralize: TetGen's child process sent a truncated mesh");
+    std::memcpy(to, bytes.data() + at, size);
+    at += size;
+  };
+  int status = 0;
+  take(&status, sizeof status);
+  if (status != 0) throw MeshingError("tetrahedralize: TetGen failed: " + tetgen_reason(status));
+  int counts[3];
+  take(counts, sizeof counts);
+  if (counts[1] == 0) throw MeshingError("tetrahedralize: TetGen produced no tetrahedra");
+  RegionTetMesh result;
+  TetMesh& m = result.mesh;
+  // Row-major in the pipe, column-major in Eigen.
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> V(counts[0], 3);
+  take(V.data(), sizeof(double) * 3 * static_cast<size_t>(counts[0]));
+  Eigen::Matrix<int, Eigen::Dynamic, 4, Eigen::RowMajor> T(counts[1], 4);  // TetGen's order is VTK's: positive volume
+  take(T.data(), sizeof(int) * 4 * static_cast<size_t>(counts[1]));
+  std::vector<double> attributes(static_cast<size_t>(counts[1]) * static_cast<size_t>(counts[2]));
+  take(attributes.data(), sizeof(double) * attributes.size());
+  m.V = V;
+  m.T = T;
+  result.region = Eigen::VectorXi::Zero(counts[1]);
+  if (counts[2] > 0)
+    for (int t = 0; t < counts[1]; ++t)
+      result.region(t) = static_cast<int>(std::lround(attributes[static_cast<size_t>(t) * static_cast<size_t>(counts[2])]));
+  return result;
+}
+
 RegionTetMesh run_tetgen(const TriMesh& surface, const Eigen::MatrixX3d* region_points,
                          const Eigen::VectorXi* region_labels, const TetrahedralizeOptions& opt) {
   if (surface.F.rows() == 0 || surface.V.rows() < 4) throw InvalidInput("tetrahedralize: empty surface");
-  tetgenio in, out;
+  tetgenio in;
   in.firstnumber = 0;
   in.numberofpoints = static_cast<int>(surface.V.rows());
   in.pointlist = new REAL[3 * in.numberofpoints];
@@ -60,31 +167,19 @@ RegionTetMesh run_tetgen(const TriMesh& surface, const Eigen::MatrixX3d* region_
   if (opt.radius_edge > 0) sw << "q" << opt.radius_edge;
   if (opt.max_volume > 0) sw << "a" << opt.max_volume;
   if (opt.keep_surface) sw << "Y";
-  std::string switches = sw.str();
   try {
-    ::tetrahedralize(switches.data(), &in, &out);
-  } catch (int code) {
-    throw MeshingError("tetrahedralize: TetGen failed: " + tetgen_reason(code));
+    return isolated_tetgen(sw.str(), in, regions);
+  } catch (const MeshingError& e) {
+    // Every refinement with Y (q 1.4 to 2, a from 1/10 to 3 times the default bound, a alone)
+    // trips the same assertion on fertility's surface map, none without refinement: the
+    // constrained tetrahedralization alone, whose tets presplit() then refines where needed.
+    const bool refined = opt.radius_edge > 0 || opt.max_volume > 0;
+    if (!refined || std::string(e.what()).find("TetGen aborted") == std::string::npos) throw;
+    std::ostringstream plain;
+    plain << "pzQ" << (regions ? "A" : "") << (opt.keep_surface ? "Y" : "");
+    return isolated_tetgen(plain.str(), in, regions);
   }
-  if (out.numberoftetrahedra == 0) throw MeshingError("tetrahedralize: TetGen produced no tetrahedra");
-  RegionTetMesh result;
-  TetMesh& m = result.mesh;
-  m.V.resize(out.numberofpoints, 3);
-  for (int v = 0; v < out.numberofpoints; ++v)
-    for (int c = 0; c < 3; ++c) m.V(v, c) = out.pointlist[3 * v + c];
-  m.T.resize(out.numberoftetrahedra, 4);
-  for (int t = 0; t < out.numberoftetrahedra; ++t) {
-    const int* q = out.tetrahedronlist + 4 * t;  // TetGen's order is VTK's: positive volume
-    m.T.row(t) << q[0], q[1], q[2], q[3];
-  }
-  result.region = Eigen::VectorXi::Zero(out.numberoftetrahedra);
-  if (regions && out.numberoftetrahedronattributes > 0)
-    for (int t = 0; t < out.numberoftetrahedra; ++t)
-      result.region(t) = static_cast<int>(
-          std::lround(out.tetrahedronattributelist[static_cast<size_t>(t) * static_cast<size_t>(out.numberoftetrahedronattributes)]));
-  return result;
 }
-
 }  // namespace
 
 TetMesh tetrahedralize(const TriMesh& surface, const TetrahedralizeOptions& opt) {

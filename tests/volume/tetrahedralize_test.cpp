@@ -52,5 +52,26 @@ TEST(Tetrahedralize, ExampleSolidKeepsItsSurface) {
   EXPECT_EQ(m.V.topRows(torus.V.rows()), torus.V);
 }
 
+// TetGen's assert()s abort the process that calls it; it runs in a child process, so an abort
+// is a MeshingError in ours, with TetGen's message. A flat "solid" (all points in one plane)
+// trips `maxz > 0` in its exactinit().
+TEST(Tetrahedralize, ATetGenAbortIsAnError) {
+  TriMesh flat;
+  flat.V.resize(4, 3);
+  flat.V << -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  flat.F.resize(4, 3);
+  flat.F << 0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3;
+  try {
+    tetrahedralize(flat);
+    FAIL() << "a flat surface was tetrahedralized";
+  } catch (const MeshingError& e) {
+    EXPECT_NE(std::string(e.what()).find("TetGen aborted"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Assertion"), std::string::npos) << e.what();
+  }
+  // And TetGen still works afterwards in this process.
+  const TetMesh box = tetrahedralize(test::box_surface());
+  EXPECT_GT(box.T.rows(), 0);
+}
+
 }  // namespace
 }  // namespace polyhex
