@@ -207,7 +207,11 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
   lbfgs.first_step = 0.1 * bounding_box_diagonal(image) / std::cbrt(std::max<double>(1, static_cast<double>(T.rows())));
 
   const auto start = std::chrono::steady_clock::now();
-  int fewest_inverted = result.inverted_before, stalled = 0;
+  // The iterate with the fewest inverted tets is the one returned: eps can grow back, and the last
+  // iterate is not always the best (the bracket's volume map in its principal frame ended with
+  // 14,165 inverted tets after passing 3,665).
+  int fewest_inverted = result.inverted_before, stalled = 0, last_inverted = result.inverted_before;
+  Eigen::MatrixX3d best = X;
   if (!free_vertices.empty()) {
     for (int outer = 0; outer < opt.max_outer && seconds_since(start) < opt.max_seconds; ++outer) {
       const Objective objective = [&](const Eigen::VectorXd& y, Eigen::VectorXd& grad) {
@@ -224,12 +228,16 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
       ++result.iterations;
       result.eps = eps;
       const double E = energy(T, ref, X, eps, opt.lambda, nullptr, &min_det);
-      if (min_det > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E))
+      if (min_det > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) {
+        last_inverted = 0;
         break;
+      }
       int inverted = 0;
       energy(T, ref, X, eps, opt.lambda, nullptr, nullptr, &inverted);
+      last_inverted = inverted;
       if (inverted < fewest_inverted) {
         fewest_inverted = inverted;
+        best = X;
         stalled = 0;
       } else if (inverted > 0 && ++stalled >= opt.max_stalled_outer) {
         break;  // the same tets stay inverted: a configuration the fixed vertices lock
@@ -242,6 +250,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
       eps = min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
     }
   }
+  if (last_inverted > fewest_inverted) X = best;
   energy(T, ref, X, std::max(eps, 1e-300), opt.lambda, nullptr, &result.min_det, &result.inverted_after);
   return result;
 }

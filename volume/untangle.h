@@ -61,6 +61,8 @@ struct UntangleResult {
 /// so that their total volume is the total signed volume of the image (when positive), which makes
 /// the weighted average of det J 1 whatever the size of the image; with all boundary vertices fixed
 /// that volume does not depend on the free vertices.
+/// The image returned is the iterate with the fewest inverted tets (the input included), the last
+/// one among equals.
 /// A fold-free map need not exist (e.g. a tet whose 4 vertices are fixed on a plane; see
 /// presplit()): the result then reports inverted_after > 0; that is not an error.
 /// @param mesh      reference tets, positive volume

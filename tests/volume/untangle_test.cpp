@@ -229,6 +229,25 @@ TEST(Untangle, ImpossibleMapIsReportedNotThrown) {
   EXPECT_EQ(r.image, flat);
 }
 
+// A boundary folded onto itself locks inverted tets whatever the interior does; the result is
+// the iterate with the fewest, never more than the input had.
+TEST(Untangle, ALockedMapEndsNoWorseThanItStarted) {
+  const TetMesh m = test::tet_grid(4);
+  const std::vector<char> fixed = boundary_flags(m);
+  Eigen::MatrixX3d folded = m.V;
+  const double mid = 0.5 * (m.V.col(0).maxCoeff() + m.V.col(0).minCoeff());
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    if (fixed[static_cast<size_t>(v)] && m.V(v, 0) > mid) folded(v, 0) = 2 * mid - m.V(v, 0) + 0.1 * (m.V(v, 0) - mid);
+  for (int stalled : {1, 8}) {
+    UntangleOptions opt;
+    opt.max_stalled_outer = stalled;
+    const UntangleResult r = untangle(m, folded, fixed, opt);
+    EXPECT_GT(r.inverted_before, 0);
+    EXPECT_LE(r.inverted_after, r.inverted_before);
+    expect_fixed_rows_identical(r.image, folded, fixed);
+  }
+}
+
 TEST(Untangle, RejectsBadInput) {
   const TetMesh m = test::tet_grid(1);
   EXPECT_THROW(untangle(m, m.V, std::vector<char>(7, 0)), InvalidInput);
