@@ -123,6 +123,14 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   take(attributes.data(), sizeof(double) * attributes.size());
   m.V = V;
   m.T = T;
+  // A tet can come back flat in double precision (fertility's surface map without refinement),
+  // which every later stage refuses as invalid input: it is TetGen's failure, said here.
+  int flat = 0;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
+    flat += !(tet_signed_volume(m.V.row(m.T(t, 0)), m.V.row(m.T(t, 1)), m.V.row(m.T(t, 2)), m.V.row(m.T(t, 3))) > 0);
+  if (flat > 0)
+    throw MeshingError("tetrahedralize: TetGen returned " + std::to_string(flat) + " of " + std::to_string(m.T.rows()) +
+                       " tets with no positive volume (switches " + switches + ")");
   result.region = Eigen::VectorXi::Zero(counts[1]);
   if (counts[2] > 0)
     for (int t = 0; t < counts[1]; ++t)
