@@ -5,8 +5,9 @@
 BIN=${POLYHEX:-build/apps/polyhex}
 SHARED=${POLYHEX_SHARED_DIR:-../shared}
 TMP=$(mktemp -d)
-# The meshes of $SHARED/meshes a benchmark runs on: POLYHEX_BENCH_MODELS (names) or all.
+# The meshes of $SHARED/meshes a benchmark runs on: POLYHEX_BENCH_MODELS (names, or none) or all.
 MODELS=${POLYHEX_BENCH_MODELS:-$(cd "$SHARED/meshes" && ls *.obj *.off)}
+[ "$MODELS" = none ] && MODELS=""
 trap 'rm -rf "$TMP"' EXIT
 
 timed() {

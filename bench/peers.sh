@@ -7,7 +7,7 @@
 #  2. each published polycube hex mesh of ../shared/peers/livesu2015 (Livesu et al. 2015) versus
 #     polyhex hex on its NAME-boundary.off at about the published hex count.
 #   bash bench/peers.sh [OUT.md] [CELLS]
-#   (POLYHEX_BENCH_MODELS / POLYHEX_PEER_MODELS choose the models; POLYHEX_PEER_MODELS=none skips 2)
+#   (POLYHEX_BENCH_MODELS / POLYHEX_PEER_MODELS choose the models; =none skips part 1 / part 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . bench/lib.sh

@@ -169,25 +169,36 @@ RegionTetMesh run_tetgen(const TriMesh& surface, const Eigen::MatrixX3d* region_
       in.regionlist[5 * r + 4] = -1;
     }
   }
-  std::ostringstream sw;
-  sw << "pzQ";  // PLC, 0-based, quiet
-  if (regions) sw << "A";
-  if (opt.radius_edge > 0) sw << "q" << opt.radius_edge;
-  if (opt.max_volume > 0) sw << "a" << opt.max_volume;
-  if (opt.keep_surface) sw << "Y";
-  try {
-    return isolated_tetgen(sw.str(), in, regions);
-  } catch (const MeshingError& e) {
-    // Every refinement with Y (q 1.4 to 2, a from 1/10 to 3 times the default bound, a alone)
-    // trips the same assertion on fertility's surface map, none without refinement: the
-    // constrained tetrahedralization alone, whose tets presplit() then refines where needed.
-    const bool refined = opt.radius_edge > 0 || opt.max_volume > 0;
-    if (!refined || std::string(e.what()).find("TetGen aborted") == std::string::npos) throw;
-    std::ostringstream plain;
-    plain << "pzQ" << (regions ? "A" : "") << (opt.keep_surface ? "Y" : "");
-    return isolated_tetgen(plain.str(), in, regions);
+  // The switches asked for, then (when TetGen aborts or returns a flat tet) a slightly looser
+  // quality bound, then no refinement at all: every refinement with Y (q 1.4 to 2, a from 1/10 to
+  // 3 times the default bound, a alone) trips the same assertion on fertility's surface map, none
+  // without; the livesu2015 dragon at 60 corners got one flat tet of 130,034 with q1.4.
+  auto switches = [&](double radius_edge, double max_volume) {
+    std::ostringstream sw;
+    sw << "pzQ";  // PLC, 0-based, quiet
+    if (regions) sw << "A";
+    if (radius_edge > 0) sw << "q" << radius_edge;
+    if (max_volume > 0) sw << "a" << max_volume;
+    if (opt.keep_surface) sw << "Y";
+    return sw.str();
+  };
+  std::vector<std::string> tries{switches(opt.radius_edge, opt.max_volume)};
+  if (opt.radius_edge > 0) tries.push_back(switches(opt.radius_edge * 1.1, opt.max_volume));
+  if (opt.radius_edge > 0 || opt.max_volume > 0) tries.push_back(switches(-1, -1));
+  std::string first_error;
+  for (const std::string& sw : tries) {
+    try {
+      return isolated_tetgen(sw, in, regions);
+    } catch (const MeshingError& e) {
+      const std::string what = e.what();
+      // TetGen's own errors (self-intersection, ...) do not depend on the refinement.
+      if (what.find("TetGen aborted") == std::string::npos && what.find("no positive volume") == std::string::npos) throw;
+      if (first_error.empty()) first_error = what;
+    }
   }
+  throw MeshingError(first_error + " (also with " + std::to_string(tries.size() - 1) + " other switch sets)");
 }
+
 }  // namespace
 
 TetMesh tetrahedralize(const TriMesh& surface, const TetrahedralizeOptions& opt) {
