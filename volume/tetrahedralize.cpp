@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -121,20 +122,39 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   take(T.data(), sizeof(int) * 4 * static_cast<size_t>(counts[1]));
   std::vector<double> attributes(static_cast<size_t>(counts[1]) * static_cast<size_t>(counts[2]));
   take(attributes.data(), sizeof(double) * attributes.size());
-  m.V = V;
-  m.T = T;
-  // A tet can come back flat in double precision (fertility's surface map without refinement),
-  // which every later stage refuses as invalid input: it is TetGen's failure, said here.
+  // A tet can come back flat in double precision. Made of four input vertices it is a sliver
+  // over three of them that are (to rounding) collinear, as the layout's edge splits leave them
+  // (the livesu2015 dragon at 60 corners: a face of area 3e-17 next to 4e-4, volume 2e-19): dropping it changes neither
+  // the solid nor which vertices are on the boundary, so the map is the same. Any other flat tet is
+  // TetGen's failure (every later stage would refuse it as the caller's invalid input).
+  const Eigen::Index input_points = in.numberofpoints;
+  std::vector<Eigen::Index> kept;
   int flat = 0;
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
-    flat += !(tet_signed_volume(m.V.row(m.T(t, 0)), m.V.row(m.T(t, 1)), m.V.row(m.T(t, 2)), m.V.row(m.T(t, 3))) > 0);
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+    const double volume = tet_signed_volume(V.row(T(t, 0)), V.row(T(t, 1)), V.row(T(t, 2)), V.row(T(t, 3)));
+    double longest = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (V.row(T(t, i)) - V.row(T(t, j))).norm());
+    // Also the slivers positive by a rounding (1e-19 there): split by presplit(), they give flat tets.
+    const bool sliver = !(volume > 1e-12 * longest * longest * longest);
+    if (!sliver) {
+      kept.push_back(t);
+    } else if ((T.row(t).array() >= input_points).any()) {
+      if (!(volume > 0)) ++flat;
+      else kept.push_back(t);  // a thin tet with an interior vertex is a tet like any other
+    }
+  }
   if (flat > 0)
-    throw MeshingError("tetrahedralize: TetGen returned " + std::to_string(flat) + " of " + std::to_string(m.T.rows()) +
+    throw MeshingError("tetrahedralize: TetGen returned " + std::to_string(flat) + " of " + std::to_string(T.rows()) +
                        " tets with no positive volume (switches " + switches + ")");
-  result.region = Eigen::VectorXi::Zero(counts[1]);
+  m.V = V;
+  m.T = T(kept, Eigen::all);
+  result.dropped_slivers = static_cast<int>(T.rows() - static_cast<Eigen::Index>(kept.size()));
+  result.region = Eigen::VectorXi::Zero(m.T.rows());
   if (counts[2] > 0)
-    for (int t = 0; t < counts[1]; ++t)
-      result.region(t) = static_cast<int>(std::lround(attributes[static_cast<size_t>(t) * static_cast<size_t>(counts[2])]));
+    for (size_t i = 0; i < kept.size(); ++i)
+      result.region(static_cast<Eigen::Index>(i)) =
+          static_cast<int>(std::lround(attributes[static_cast<size_t>(kept[i]) * static_cast<size_t>(counts[2])]));
   return result;
 }
 

@@ -22,6 +22,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetrahedralizeOptions& opt 
 struct RegionTetMesh {
   TetMesh mesh;            ///< the first #surfaces.V vertices are the input's, in order and unmoved
   Eigen::VectorXi region;  ///< #mesh.T label of each tet: the label of the region point of its region
+  int dropped_slivers = 0; ///< tets of four input vertices, flat in double precision, left out
 };
 
 /// The tets of a solid bounded by the outermost of several closed surfaces given together in
