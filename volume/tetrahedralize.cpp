@@ -124,9 +124,10 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   take(attributes.data(), sizeof(double) * attributes.size());
   // A tet can come back flat in double precision. Made of four input vertices it is a sliver
   // over three of them that are (to rounding) collinear, as the layout's edge splits leave them
-  // (the livesu2015 dragon at 60 corners: a face of area 3e-17 next to 4e-4, volume 2e-19): dropping it changes neither
-  // the solid nor which vertices are on the boundary, so the map is the same. Any other flat tet is
-  // TetGen's failure (every later stage would refuse it as the caller's invalid input).
+  // (the livesu2015 dragon at 60 corners: a face of area 3e-17 next to 4e-4, volume 2e-19):
+  // dropping it changes neither the solid nor which vertices are on the boundary, so the map is
+  // the same. Any other flat tet is TetGen's failure (every later stage would refuse it as the
+  // caller's invalid input).
   const Eigen::Index input_points = in.numberofpoints;
   std::vector<Eigen::Index> kept;
   int flat = 0;
