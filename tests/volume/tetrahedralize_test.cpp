@@ -52,6 +52,44 @@ TEST(Tetrahedralize, ExampleSolidKeepsItsSurface) {
   EXPECT_EQ(m.V.topRows(torus.V.rows()), torus.V);
 }
 
+// A box with one edge split at its midpoint moved outward by 1e-13 (as a layout's split at a
+// rounded midpoint leaves it): three input vertices collinear to rounding. The tets are positive
+// and fill the box, the input vertices come first and unmoved. (TetGen puts no sliver over them
+// here; on the dragon's surface map it did, and those are left out: see run_tetgen.)
+TEST(Tetrahedralize, NearlyCollinearInputVerticesGiveValidTets) {
+  TriMesh box = test::box_surface();
+  int a = -1, b = -1;
+  for (Eigen::Index u = 0; u < box.V.rows() && a < 0; ++u)
+    for (Eigen::Index v = u + 1; v < box.V.rows() && a < 0; ++v) {
+      if ((box.V.row(u) - box.V.row(v)).norm() != 1.0) continue;
+      int faces = 0;
+      for (Eigen::Index f = 0; f < box.F.rows(); ++f)
+        for (int k = 0; k < 3; ++k) faces += (box.F(f, k) == u && box.F(f, (k + 1) % 3) == v) || (box.F(f, k) == v && box.F(f, (k + 1) % 3) == u);
+      if (faces == 2) a = static_cast<int>(u), b = static_cast<int>(v);
+    }
+  ASSERT_GE(a, 0);
+  const Eigen::RowVector3d centre(0.5, 0.5, 0.5), mid = 0.5 * (box.V.row(a) + box.V.row(b));
+  const int m = static_cast<int>(box.V.rows());
+  box.V.conservativeResize(m + 1, 3);
+  box.V.row(m) = mid - 1e-13 * (centre - mid).normalized();
+  const Eigen::Index n = box.F.rows();
+  for (Eigen::Index f = 0; f < n; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int u = box.F(f, k), v = box.F(f, (k + 1) % 3), w = box.F(f, (k + 2) % 3);
+      if (!((u == a && v == b) || (u == b && v == a))) continue;
+      box.F.row(f) << u, m, w;
+      box.F.conservativeResize(box.F.rows() + 1, 3);
+      box.F.row(box.F.rows() - 1) << m, v, w;
+      break;
+    }
+  ASSERT_EQ(box.F.rows(), 14);
+  const RegionTetMesh r = tetrahedralize_regions(box, Eigen::MatrixX3d(0, 3), Eigen::VectorXi(0));
+  double min_volume = 0;
+  EXPECT_NEAR(total_volume(r.mesh, &min_volume), 1.0, 1e-12);
+  EXPECT_GT(min_volume, 1e-12);
+  EXPECT_EQ(r.mesh.V.topRows(m + 1), box.V);
+}
+
 // TetGen's assert()s abort the process that calls it; it runs in a child process, so an abort
 // is a MeshingError in ours, with TetGen's message. A flat "solid" (all points in one plane)
 // trips `maxz > 0` in its exactinit().
