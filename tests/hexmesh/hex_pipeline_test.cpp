@@ -41,6 +41,14 @@ void summary(const std::string& name, const TriMesh& s, const HexPipelineResult&
             << r.inverted_after_quantization << ")\n";
 }
 
+// The hex mesh fits the surface: its boundary vertices on it, its boundary near all of it, its
+// volume the solid's.
+void expect_fits_the_surface(const TriMesh& s, const HexPipelineResult& r, double volume_tolerance = 0.02) {
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_LT(r.hausdorff_relative, 0.01);
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, volume_tolerance);
+}
+
 TEST(HexPipeline, BoxGivesAPerfectGrid) {
   const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d(2, 1, 1));
   HexPipelineOptions opt;
@@ -89,9 +97,7 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   EXPECT_EQ(r.quality.inverted, 0);
   EXPECT_GT(r.quality.min, 0.2);   // measured 0.325
   EXPECT_GT(r.quality.mean, 0.85);  // measured 0.880
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
-  EXPECT_LT(r.hausdorff_relative, 0.01);
-  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.02);
+  expect_fits_the_surface(s, r);
 }
 
 }  // namespace
@@ -113,9 +119,7 @@ TEST(HexPipeline, BracketExampleGivesAValidHexMesh) {
   EXPECT_EQ(r.surface.seed.planes_removed, 0);
   EXPECT_EQ(r.quality.inverted, 0);
   EXPECT_GT(r.quality.mean, 0.85);
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
-  EXPECT_LT(r.hausdorff_relative, 0.01);
-  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.02);
+  expect_fits_the_surface(s, r);
 }
 
 // Over the corner budget (3holes, genus 3, needs 64): the hex stage takes the fewest corners found.
