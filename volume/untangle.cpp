@@ -161,9 +161,13 @@ namespace {
 
 // The untangling proper, over tets T (any set: they may overlap) with references `ref`.
 UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& image,
-                   const std::vector<char>& is_fixed, const UntangleOptions& opt, const Preconditioner& precondition) {
+                   const std::vector<char>& is_fixed, const UntangleOptions& opt, const Preconditioner& given_precondition,
+                   const std::vector<Eigen::Matrix3d>* moves = nullptr) {
   if (is_fixed.size() != static_cast<size_t>(image.rows()))
     throw InvalidInput("untangle: " + std::to_string(is_fixed.size()) + " fixed flags for " +
+                       std::to_string(image.rows()) + " vertices");
+  if (moves && moves->size() != static_cast<size_t>(image.rows()))
+    throw InvalidInput("untangle: " + std::to_string(moves->size()) + " move projectors for " +
                        std::to_string(image.rows()) + " vertices");
   UntangleResult result;
   result.image = image;
@@ -180,6 +184,21 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
   };
   Eigen::VectorXd x(3 * static_cast<Eigen::Index>(free_vertices.size()));
   for (size_t i = 0; i < free_vertices.size(); ++i) x.segment<3>(3 * static_cast<Eigen::Index>(i)) = X.row(free_vertices[i]);
+  // Restricted moves: every gradient and every preconditioned direction is projected, so that
+  // the L-BFGS iterates stay in x0 + the product of the subspaces.
+  auto restrict = [&](Eigen::VectorXd& g) {
+    if (!moves) return;
+    for (size_t i = 0; i < free_vertices.size(); ++i)
+      g.segment<3>(3 * static_cast<Eigen::Index>(i)) =
+          (*moves)[static_cast<size_t>(free_vertices[i])] * g.segment<3>(3 * static_cast<Eigen::Index>(i));
+  };
+  Preconditioner precondition = given_precondition;
+  if (moves && given_precondition)
+    precondition = [&](Eigen::VectorXd& g) {
+      restrict(g);
+      given_precondition(g);
+      restrict(g);
+    };
 
   double eps = opt.initial_eps;
   if (!(opt.initial_eps > 0)) {
@@ -218,6 +237,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
         scatter(y);
         const double E = energy(T, ref, X, eps, opt.lambda, &G, nullptr);
         for (size_t i = 0; i < free_vertices.size(); ++i) grad.segment<3>(3 * static_cast<Eigen::Index>(i)) = G.row(free_vertices[i]);
+        restrict(grad);
         return E;
       };
       const double E_prev = energy(T, ref, X, eps, opt.lambda, nullptr, nullptr);
@@ -269,7 +289,7 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
 
 UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::Matrix3d>& reference,
                         const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed, const UntangleOptions& opt,
-                        const Preconditioner& precondition) {
+                        const Preconditioner& precondition, const std::vector<Eigen::Matrix3d>* moves) {
   if (reference.size() != static_cast<size_t>(tets.rows()))
     throw InvalidInput("untangle: " + std::to_string(reference.size()) + " references for " +
                        std::to_string(tets.rows()) + " tets");
@@ -293,7 +313,7 @@ UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::M
     ref.Rinv[t] = (s * reference[t]).inverse();
     ref.weight[t] = s * s * s * reference[t].determinant() / 6;
   }
-  return run(tets, ref, image, is_fixed, opt, precondition);
+  return run(tets, ref, image, is_fixed, opt, precondition, moves);
 }
 
 }  // namespace polyhex

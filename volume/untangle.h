@@ -81,11 +81,15 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
 /// mesh do) with explicit references: reference[t] is the edge matrix (columns v1 - v0, v2 - v0,
 /// v3 - v0, positive determinant) of the shape that tet t should be a rotation of, all scaled
 /// together as opt.normalize_volume says. inverted_before/after count the tets with det J <= 0.
+/// With `moves` (#V orthogonal projectors, read for the free vertices) a free vertex moves only
+/// within the range of its projector: identity for a free one, I - n n^T to slide in the plane of
+/// normal n, t t^T along the line of t. The preconditioner is then applied between two
+/// projections.
 /// @throws InvalidInput on sizes that do not match, indices out of range, non-finite image,
 ///         references of non-positive determinant
 UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::Matrix3d>& reference,
                         const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed, const UntangleOptions& opt = {},
-                        const Preconditioner& precondition = {});
+                        const Preconditioner& precondition = {}, const std::vector<Eigen::Matrix3d>* moves = nullptr);
 
 /// The energy E minimized by untangle() at `image` for a given eps (with opt.lambda,
 /// opt.reference and opt.normalize_volume), with its gradient over all vertices. The gradient is

@@ -248,6 +248,44 @@ TEST(Untangle, ALockedMapEndsNoWorseThanItStarted) {
   }
 }
 
+// Vertices restricted to a plane and to a line move only within them, and the rest untangles.
+TEST(Untangle, RestrictedMovesStayInTheirSubspaces) {
+  const int n = 4;
+  const TetMesh m = test::tet_grid(n);
+  const std::vector<char> fixed = boundary_flags(m);
+  Eigen::MatrixX3d image = m.V;
+  const int in_plane = test::grid_vertex(n, 1, 1, 1), on_line = test::grid_vertex(n, 2, 2, 2);
+  image.row(test::grid_vertex(n, 2, 1, 1)) << 0.7, 1.2, 1.1;  // folded over in_plane
+  image.row(in_plane) << 1.6, 0.8, 1;
+  image.row(on_line) << 2.5, 2.5, 2;
+  ASSERT_GT(count_inverted(m, image), 0);
+  std::vector<Eigen::Matrix3d> moves(static_cast<size_t>(m.V.rows()), Eigen::Matrix3d::Identity());
+  const Eigen::Vector3d normal = Eigen::Vector3d(1, -2, 3).normalized(), line = Eigen::Vector3d(1, 1, 0).normalized();
+  moves[static_cast<size_t>(in_plane)] -= normal * normal.transpose();
+  moves[static_cast<size_t>(on_line)] = line * line.transpose();
+  std::vector<Eigen::Matrix3d> reference(static_cast<size_t>(m.T.rows()));
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
+    for (int k = 0; k < 3; ++k) reference[static_cast<size_t>(t)].col(k) = (m.V.row(m.T(t, k + 1)) - m.V.row(m.T(t, 0))).transpose();
+  for (bool preconditioned : {false, true}) {
+    Preconditioner precondition;
+    std::vector<int> fixed_vertices;
+    for (size_t v = 0; v < fixed.size(); ++v)
+      if (fixed[v]) fixed_vertices.push_back(static_cast<int>(v));
+    const HarmonicMap harmonic(m, Eigen::Map<const Eigen::VectorXi>(fixed_vertices.data(), static_cast<Eigen::Index>(fixed_vertices.size())));
+    if (preconditioned) precondition = harmonic.preconditioner();
+    const UntangleResult r = untangle(m.T, reference, image, fixed, {}, precondition, &moves);
+    EXPECT_EQ(r.inverted_after, 0) << preconditioned;
+    const Eigen::Vector3d d_plane = (r.image.row(in_plane) - image.row(in_plane)).transpose();
+    const Eigen::Vector3d d_line = (r.image.row(on_line) - image.row(on_line)).transpose();
+    EXPECT_GT(d_plane.norm(), 0.05) << preconditioned;
+    EXPECT_LE(std::abs(d_plane.dot(normal)), 1e-10) << preconditioned;
+    EXPECT_LE((d_line - line * line.dot(d_line)).norm(), 1e-10) << preconditioned;
+    expect_fixed_rows_identical(r.image, image, fixed);
+  }
+  moves.pop_back();
+  EXPECT_THROW(untangle(m.T, reference, image, fixed, {}, {}, &moves), InvalidInput);
+}
+
 TEST(Untangle, RejectsBadInput) {
   const TetMesh m = test::tet_grid(1);
   EXPECT_THROW(untangle(m, m.V, std::vector<char>(7, 0)), InvalidInput);
