@@ -18,6 +18,10 @@ void write_keep(const std::string& dir, const HexPipelineResult& r) {
   tets.point_data.push_back({"polycube", r.volume.image, false});
   tets.cell_data.push_back({"region", r.volume.region.cast<double>(), true});
   write_volume_mesh(dir + "/tets.vtu", tets);
+  // The integer grid on the quantized polycube, with where each of its vertices ended in the solid.
+  VolumeMesh grid = volume_mesh(r.hexes.grid);
+  grid.point_data.push_back({"solid", r.hexes.hex.V.topRows(r.hexes.grid.V.rows()), false});
+  write_volume_mesh(dir + "/grid.vtu", grid);
 }
 
 }  // namespace
@@ -31,7 +35,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double untangle_seconds = UntangleOptions{}.max_seconds;
     double alpha = 1.0;
     int optimize_rounds = HexPipelineOptions{}.optimize_rounds;
-    bool no_align = false, no_padding = false, strict_corners = false;
+    bool no_align = false, no_padding = false, no_sliding = false, strict_corners = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -39,7 +43,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--corners", args->corners, "corner budget of the polycube")->capture_default_str()->check(CLI::Range(8, 100000));
   auto* cells = sub->add_option("--cells", args->cells, "about this many hexes")->capture_default_str()->check(CLI::Range(1, 50000000));
   sub->add_option("--size", args->size, "hex edge length, in input units")->excludes(cells)->check(CLI::PositiveNumber);
-  sub->add_option("--keep", args->keep, "also write domain.vtp, surface_map.vtp, tets.vtu and report.json here");
+  sub->add_option("--keep", args->keep, "also write domain.vtp, surface_map.vtp, tets.vtu, grid.vtu and report.json here");
   sub->add_option("--report", args->report, "write the report (JSON) here");
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
   sub->add_flag("--strict-corners", args->strict_corners,
@@ -51,6 +55,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-padding", args->no_padding, "no padding layer along the boundary");
+  sub->add_flag("--no-sliding", args->no_sliding, "boundary vertices stay where the map put them (no sliding on the surface)");
   sub->add_option("--untangle-seconds", args->untangle_seconds, "time budget of the volume map's untangling; past it, exit 3")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -67,6 +72,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.size = args->size;
             opt.align = !args->no_align;
             opt.padding = !args->no_padding;
+            if (args->no_sliding) opt.sliding.rounds = 0;
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
@@ -100,7 +106,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"inverted_corners_before_untangling", r.untangling.inverted_before},
                   {"inverted_corners_after_untangling", r.untangling.inverted_after},
                   {"smoothing_moves", r.smoothing_moves},
-                  {"released_surface_vertices", r.released_vertices}}},
+                  {"released_surface_vertices", r.released_vertices},
+                  {"sliding", {{"rounds", opt.sliding.rounds}, {"reverted_vertices", r.sliding.reverted}, {"undone", r.sliding.undone}}}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},
@@ -109,6 +116,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"volume_map", r.volume.seconds_factorize_and_solve + r.volume.seconds_untangle},
                   {"hex_extraction", r.seconds_quantize + r.seconds_extract},
                   {"hex_optimization", r.seconds_optimize},
+                  {"hex_untangling", r.seconds_untangle_hexes},
+                  {"hex_sliding", r.seconds_sliding},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             if (!args->report.empty()) write_json(args->report, report);

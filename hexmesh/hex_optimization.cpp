@@ -115,23 +115,24 @@ Padding pad(const HexMesh& mesh, double depth) {
   return out;
 }
 
-HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
-  if (roles.size() != static_cast<size_t>(mesh.V.rows()))
-    throw InvalidInput("untangle_hexes: " + std::to_string(roles.size()) + " roles for " +
-                       std::to_string(mesh.V.rows()) + " vertices");
+namespace {
+
+// untangle() over the 8 corner tets of every hex, moving the vertices without `fixed`, each within
+// the range of its projector in `moves` when given.
+HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, const UntangleOptions& opt,
+                               const std::vector<Eigen::Matrix3d>* moves) {
   HexUntangling out;
-  std::vector<char> fixed(roles.size(), 1);
-  std::vector<int> index(roles.size(), -1);
+  std::vector<int> index(fixed.size(), -1);
   int free_count = 0;
-  for (size_t v = 0; v < roles.size(); ++v)
-    if (roles[v] == VertexRole::Free) {
-      fixed[v] = 0;
-      index[v] = free_count++;
-    }
+  for (size_t v = 0; v < fixed.size(); ++v)
+    if (!fixed[v]) index[v] = free_count++;
   if (free_count == 0) return out;
   // Graph Laplacian of the hex edges over the free vertices (each edge counted once per hex it
-  // is in), positive definite because every free vertex is linked to a fixed one.
+  // is in), positive definite when every free vertex is linked to a fixed one; the small diagonal
+  // keeps it so when sliding vertices link a whole boundary without one.
   std::vector<Eigen::Triplet<double>> triplets;
+  if (moves)
+    for (int i = 0; i < free_count; ++i) triplets.emplace_back(i, i, 1e-6);
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
     for (const auto& e : kHexEdges) {
       const int a = index[static_cast<size_t>(mesh.H(h, e[0]))], b = index[static_cast<size_t>(mesh.H(h, e[1]))];
@@ -158,11 +159,161 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
     }
   }
   const Preconditioner precondition = [&](Eigen::VectorXd& g) { solver.solve_interleaved(g); };
-  const UntangleResult r = untangle(tets, reference, mesh.V, fixed, opt, precondition);
+  const UntangleResult r = untangle(tets, reference, mesh.V, fixed, opt, precondition, moves);
   mesh.V = r.image;
   out.inverted_before = r.inverted_before;
   out.inverted_after = r.inverted_after;
   out.iterations = r.iterations;
+  return out;
+}
+
+void check_roles(const char* what, const std::vector<VertexRole>& roles, const HexMesh& mesh) {
+  if (roles.size() != static_cast<size_t>(mesh.V.rows()))
+    throw InvalidInput(std::string(what) + ": " + std::to_string(roles.size()) + " roles for " +
+                       std::to_string(mesh.V.rows()) + " vertices");
+}
+
+}  // namespace
+
+HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
+  check_roles("untangle_hexes", roles, mesh);
+  std::vector<char> fixed(roles.size(), 1);
+  for (size_t v = 0; v < roles.size(); ++v) fixed[v] = roles[v] != VertexRole::Free;
+  return untangle_corners(mesh, fixed, opt, nullptr);
+}
+
+HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
+                          const SlidingOptions& opt) {
+  check_roles("slide_hexes", roles, mesh);
+  HexUntangling out;
+  const Eigen::MatrixX4i B = hex_boundary(mesh.H);
+  std::vector<std::vector<int>> fixed_neighbours(mesh.V.rows());
+  for (Eigen::Index q = 0; q < B.rows(); ++q)
+    for (int k = 0; k < 4; ++k) {
+      const int v = B(q, k), w = B(q, (k + 1) % 4);
+      if (roles[v] != VertexRole::Fixed || roles[w] != VertexRole::Fixed) continue;
+      for (auto [a, b] : {std::pair{v, w}, std::pair{w, v}})
+        if (std::find(fixed_neighbours[a].begin(), fixed_neighbours[a].end(), b) == fixed_neighbours[a].end())
+          fixed_neighbours[a].push_back(b);
+    }
+  const SurfaceProjector closest(surface);
+  const BoundaryProjector projector(surface, mesh);
+  // The normal of the surface triangle closest to vertex v.
+  auto surface_normal = [&](Eigen::Index v) {
+    const int f = closest.closest_face(mesh.V.row(v).transpose());
+    const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)), c = surface.V.row(surface.F(f, 2));
+    return Eigen::Vector3d((b - a).cross(c - a).normalized());
+  };
+  const Eigen::MatrixX3d origin = mesh.V;
+  std::vector<double> leash(mesh.V.rows(), 0.0);
+  {
+    std::vector<int> count(mesh.V.rows(), 0);
+    for (Eigen::Index q = 0; q < B.rows(); ++q)
+      for (int k = 0; k < 4; ++k) {
+        leash[B(q, k)] += (mesh.V.row(B(q, k)) - mesh.V.row(B(q, (k + 1) % 4))).norm();
+        leash[B(q, (k + 1) % 4)] += (mesh.V.row(B(q, k)) - mesh.V.row(B(q, (k + 1) % 4))).norm();
+        count[B(q, k)] += 2;
+      }
+    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+      if (count[v] > 0) leash[v] *= opt.leash / count[v];
+    // Where the surface bends sharply between neighbouring boundary vertices (tips, ridges) a
+    // vertex that slides uncovers the surface it leaves: it stays.
+    std::vector<Eigen::Vector3d> normal(mesh.V.rows(), Eigen::Vector3d::Zero());
+    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+      if (count[v] > 0) normal[v] = surface_normal(v);
+    const double cos_bend = std::cos(opt.max_bend_degrees * 3.14159265358979323846 / 180);
+    for (Eigen::Index q = 0; q < B.rows(); ++q)
+      for (int k = 0; k < 4; ++k) {
+        const int v = B(q, k), w = B(q, (k + 1) % 4);
+        if (normal[v].dot(normal[w]) < cos_bend) leash[v] = leash[w] = 0;
+      }
+  }
+  for (int round = 0; round < opt.rounds; ++round) {
+    std::vector<char> fixed(roles.size(), 0);
+    std::vector<Eigen::Matrix3d> moves(roles.size(), Eigen::Matrix3d::Identity());
+    std::vector<int> sliding;
+    for (size_t v = 0; v < roles.size(); ++v) {
+      if (roles[v] != VertexRole::Free && leash[v] == 0) {
+        fixed[v] = 1;
+      } else if (roles[v] == VertexRole::OnSurface) {
+        const Eigen::Vector3d n = surface_normal(static_cast<Eigen::Index>(v));
+        moves[v] -= n * n.transpose();
+        sliding.push_back(static_cast<int>(v));
+      } else if (roles[v] == VertexRole::Fixed && fixed_neighbours[v].size() == 2) {
+        // On a polycube edge: along the line of its two neighbours on the edge.
+        const Eigen::Vector3d t = (mesh.V.row(fixed_neighbours[v][1]) - mesh.V.row(fixed_neighbours[v][0])).transpose();
+        moves[v] = t.normalized() * t.normalized().transpose();
+        sliding.push_back(static_cast<int>(v));
+      } else if (roles[v] == VertexRole::Fixed) {
+        fixed[v] = 1;
+      }
+    }
+    const Eigen::MatrixX3d from = mesh.V;
+    UntangleOptions slide = opt.untangle;
+    slide.max_outer = 1;
+    slide.max_inner = opt.iterations;
+    const HexUntangling u = untangle_corners(mesh, fixed, slide, &moves);
+    if (round == 0) out.inverted_before = u.inverted_before;
+    out.iterations += u.iterations;
+    for (int v : sliding) {
+      const Eigen::RowVector3d d = mesh.V.row(v) - origin.row(v);
+      if (d.norm() > leash[v]) mesh.V.row(v) = origin.row(v) + (leash[v] / d.norm()) * d;
+    }
+    projector.project_back(mesh, sliding, from);
+  }
+  // The interior follows the boundary: a short untangle, started close to its end.
+  UntangleOptions follow = opt.untangle;
+  follow.max_outer = std::min(follow.max_outer, 2);
+  follow.max_stalled_outer = 1;
+  out.inverted_after = untangle_hexes(mesh, roles, follow).inverted_after;
+  // Putting the sliding vertices back on a curved surface can fold a thin padding hex the slide
+  // had shaped: the boundary vertices of hexes that end worse than they were and worse than
+  // opt.floor (harmed) go back where they were, and the interior follows them.
+  const HexMesh start{origin, mesh.H};
+  Eigen::VectorXd before(mesh.H.rows());
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h) before[h] = hex_sj(start, static_cast<int>(h));
+  auto harmed = [&](Eigen::Index h) {
+    const double sj = hex_sj(mesh, static_cast<int>(h));
+    return sj < before[h] && sj < opt.floor;
+  };
+  for (int pass = 0; pass < opt.revert_passes; ++pass) {
+    int reverted = 0;
+    for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
+      if (harmed(h))
+        for (int k = 0; k < 8; ++k) {
+          const int v = mesh.H(h, k);
+          if (roles[v] != VertexRole::Free && mesh.V.row(v) != origin.row(v)) mesh.V.row(v) = origin.row(v), ++reverted;
+        }
+    if (reverted == 0) break;
+    out.reverted += reverted;
+    out.inverted_after = untangle_hexes(mesh, roles, follow).inverted_after;
+  }
+  // Then the hexes still harmed go back whole, and so do those that this harms in turn: at worst
+  // everything is back where it was, where no hex is harmed.
+  const auto hexes = vertex_hexes(mesh);
+  std::vector<int> check(mesh.H.rows());
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h) check[h] = static_cast<int>(h);
+  while (!check.empty()) {
+    std::set<int> next;
+    for (int h : check)
+      if (harmed(h))
+        for (int k = 0; k < 8; ++k) {
+          const int v = mesh.H(h, k);
+          if (mesh.V.row(v) == origin.row(v)) continue;
+          mesh.V.row(v) = origin.row(v);
+          ++out.reverted;
+          next.insert(hexes[v].begin(), hexes[v].end());
+        }
+    check.assign(next.begin(), next.end());
+  }
+  // A slide that lowers the mean scaled Jacobian (it shapes the corner tets, not the scaled
+  // Jacobian itself: on horse the mean went from 0.756 to 0.744) is undone.
+  const Eigen::VectorXd after = scaled_jacobians(mesh);
+  if (after.mean() < before.mean()) {
+    mesh.V = origin;
+    out.undone = true;
+  }
+  out.inverted_after = static_cast<int>((scaled_jacobians(mesh).array() <= 0).count());
   return out;
 }
 

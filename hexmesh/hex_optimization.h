@@ -37,6 +37,8 @@ struct HexUntangling {
   int inverted_before = 0;  ///< hex corners (of the 8 per hex) with a non-positive Jacobian, before
   int inverted_after = 0;   ///< and after
   int iterations = 0;       ///< outer iterations of untangle()
+  int reverted = 0;         ///< slide_hexes() only: vertices put back where they were
+  bool undone = false;      ///< slide_hexes() only: the slide lowered the mean scaled Jacobian and was undone
 };
 
 /// Untangles and shapes the hexes by moving the Free vertices (the others stay): untangle() over
@@ -46,6 +48,44 @@ struct HexUntangling {
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {});
+
+struct SlidingOptions {
+  int rounds = 2;            ///< slides, each followed by putting the sliding vertices back on the surface; 0: none
+  int iterations = 80;       ///< L-BFGS iterations of each slide (one outer iteration of untangle())
+  /// A sliding vertex ends at most this many of its mean boundary edge lengths from where it was.
+  /// Measured on spot (24,892 hexes, mean scaled Jacobian / Hausdorff over the diagonal, without
+  /// the bend rule): 0.25: 0.888 / 0.042, 0.5: 0.896 / 0.047, 1: 0.903 / 0.052; without
+  /// sliding 0.879 / 0.036.
+  double leash = 1.0;
+  /// A vertex where the surface normal turns by more than this to a boundary neighbour's stays:
+  /// there a vertex that slides uncovers the tip or ridge it leaves. With it, spot's Hausdorff
+  /// distance is the one without sliding (0.036) at 20, 30 and 45 degrees (mean 0.894, 0.898, 0.901).
+  double max_bend_degrees = 45;
+  /// Rounds of putting back the boundary vertices of hexes the slide inverted, each followed by
+  /// untangle_hexes().
+  int revert_passes = 2;
+  /// Scaled Jacobian below which a hex that got worse counts as harmed: the least minimum.
+  /// At 0.2 the sphere of the tests went from min 0.333 to 0.283.
+  double floor = 0.3;
+  /// lambda and time budget of the slides and of the untangle_hexes() after them (those take at
+  /// most 2 outer iterations)
+  UntangleOptions untangle;
+};
+
+/// untangle_hexes() with the boundary sliding: OnSurface vertices move in the tangent plane of the
+/// surface triangle closest to them, Fixed ones with exactly two Fixed neighbours on the boundary
+/// (on a polycube edge) along the line of those two, other Fixed ones stay. After each slide the
+/// sliding vertices go back on `surface` (BoundaryProjector); then untangle_hexes() with the
+/// boundary held puts the interior after them. The boundary vertices of hexes whose scaled
+/// Jacobian ends lower than it was and lower than opt.floor (harmed) go back and the interior
+/// follows again, up to opt.revert_passes times; then every vertex of a hex still harmed goes
+/// back, until none is (`reverted` counts the vertices put back). So no hex ends below both its
+/// scaled Jacobian before and opt.floor: sliding never inverts a hex. A slide that lowers the mean
+/// scaled Jacobian is undone (`undone`).
+/// @param roles  #V; OnSurface vertices must be on the boundary
+/// @throws InvalidInput if roles does not have #V entries or an OnSurface vertex is inside
+HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
+                          const SlidingOptions& opt = {});
 
 struct ReleaseOptions {
   int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them

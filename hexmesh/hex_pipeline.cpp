@@ -106,6 +106,14 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     if (!round.kept) break;
     r.released_vertices += round.freed;
   }
+  // Last: from the mesh untangled as far as it goes, so that its guard never lets a hex fold.
+  if (opt.sliding.rounds > 0) {
+    const auto t_slide = std::chrono::steady_clock::now();
+    SlidingOptions sliding = opt.sliding;
+    sliding.untangle = hex_untangle;
+    r.sliding = slide_hexes(r.hexes.hex, roles, surface, sliding);
+    r.seconds_sliding = seconds_since(t_slide);
+  }
   r.seconds_optimize = seconds_since(t);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);

@@ -27,6 +27,7 @@ struct HexPipelineOptions {
   double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer
   VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
+  SlidingOptions sliding;  ///< boundary vertices sliding on the surface after untangling (--no-sliding: rounds 0)
   int smoothing_sweeps = 30;
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
@@ -41,7 +42,9 @@ struct HexPipelineResult {
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)
   double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
   HexUntangling untangling;       ///< of the padded hexes' interior, before smoothing
-  double seconds_untangle_hexes = 0;
+  HexUntangling sliding;          ///< of slide_hexes(), after the untangling
+  double seconds_untangle_hexes = 0;  ///< untangle_hexes() of the padded mesh
+  double seconds_sliding = 0;         ///< slide_hexes()
   int released_vertices = 0;       ///< surface vertices freed to untangle hexes that stayed inverted
   int smoothing_moves = 0;
   Eigen::VectorXd scaled_jacobian;   ///< per hex

@@ -106,3 +106,45 @@ TEST(ReleaseInverted, LeavesAMeshWithoutInvertedHexesAlone) {
 
 }  // namespace
 }  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+// A grid of the box [0, n]^3 whose vertices on the insides of its faces slid along the faces:
+// sliding them back restores the cubes, the faces stay where they are.
+TEST(SlideHexes, TangentialDisplacementsOnTheFacesAreUndone) {
+  const int n = 6;
+  HexMesh grid = test::hex_grid(n);
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
+  std::vector<VertexRole> roles(grid.V.rows(), VertexRole::Free);
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
+    int on_sides = 0, side_axis = 0;
+    for (int a = 0; a < 3; ++a)
+      if (grid.V(v, a) == 0 || grid.V(v, a) == n) ++on_sides, side_axis = a;
+    if (on_sides == 0) continue;
+    roles[v] = on_sides == 1 ? VertexRole::OnSurface : VertexRole::Fixed;
+    if (on_sides != 1) continue;
+    // Away from the box edges (there the surface bends and vertices hold), a swirl along the face.
+    const int a = (side_axis + 1) % 3, b = (side_axis + 2) % 3;
+    const double x = grid.V(v, a), y = grid.V(v, b);
+    if (x < 2 || x > n - 2 || y < 2 || y > n - 2) continue;
+    grid.V(v, a) += 0.3 * std::sin(1.7 * x + 0.9 * y);
+    grid.V(v, b) += 0.3 * std::cos(0.8 * x - 1.3 * y);
+  }
+  const HexMesh before = grid;
+  ASSERT_LT(scaled_jacobians(grid).minCoeff(), 0.9);
+  const HexUntangling u = slide_hexes(grid, roles, box);
+  EXPECT_EQ(u.inverted_after, 0);
+  EXPECT_GT(scaled_jacobians(grid).minCoeff(), 0.97);
+  const SurfaceProjector projector(box);
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
+    if (roles[v] == VertexRole::Free) continue;
+    EXPECT_LE((projector.closest(grid.V.row(v).transpose()) - grid.V.row(v).transpose()).norm(), 1e-9) << v;
+    if (roles[v] == VertexRole::Fixed) {
+      EXPECT_TRUE(grid.V.row(v) == before.V.row(v)) << v;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace polyhex

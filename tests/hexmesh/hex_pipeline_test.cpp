@@ -76,6 +76,16 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_GT(r.quality.mean, 0.85);  // measured 0.873 (0.903 when the release re-untangled the whole mesh)
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
+
+  // The same without sliding: sliding raised the mean, inverted nothing, kept the minimum.
+  opt.sliding.rounds = 0;
+  const HexPipelineResult fixed = hex_pipeline(sphere, 0, opt);
+  summary("sphere without sliding", sphere, fixed);
+  EXPECT_FALSE(r.sliding.undone);
+  EXPECT_GT(r.quality.mean, fixed.quality.mean + 0.02);
+  EXPECT_LE(r.quality.inverted, fixed.quality.inverted);
+  EXPECT_GE(r.quality.min, std::min(fixed.quality.min, opt.sliding.floor));
+  EXPECT_LE(r.hausdorff_relative, fixed.hausdorff_relative * 1.1);
 }
 
 }  // namespace
