@@ -33,7 +33,11 @@ struct Reference {
   std::vector<double> weight;
 };
 
-Eigen::Matrix3d edge_matrix(const Eigen::MatrixX3d& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
+// Vertex positions one row after the other: a tet's four vertices are four cache lines, not twelve.
+using RowsX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+template <class Positions>
+Eigen::Matrix3d edge_matrix(const Positions& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
   Eigen::Matrix3d E;
   const Eigen::Vector3d p0 = X.row(T(t, 0));
   for (int k = 0; k < 3; ++k) E.col(k) = X.row(T(t, k + 1)).transpose() - p0;
@@ -86,10 +90,10 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
 struct Partial {
   double E = 0, dmin = std::numeric_limits<double>::infinity();
   int nonpositive = 0;
-  Eigen::MatrixX3d grad;
+  RowsX3d grad;
 };
 
-void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
+void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const RowsX3d& X, double eps, double lambda,
                 Eigen::Index begin, Eigen::Index end, bool with_gradient, Partial& out) {
   if (with_gradient) out.grad.setZero(X.rows(), 3);
   for (Eigen::Index t = begin; t < end; ++t) {
@@ -128,8 +132,9 @@ double energy(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::Matr
   constexpr Eigen::Index kBlocks = 4;
   const Eigen::Index n = T.rows(), blocks = n >= 4096 ? kBlocks : 1;
   std::vector<Partial> parts(static_cast<size_t>(blocks));
+  const RowsX3d rows = X;
   tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
-    accumulate(T, ref, X, eps, lambda, n * b / blocks, n * (b + 1) / blocks, grad != nullptr, parts[static_cast<size_t>(b)]);
+    accumulate(T, ref, rows, eps, lambda, n * b / blocks, n * (b + 1) / blocks, grad != nullptr, parts[static_cast<size_t>(b)]);
   });
   double E = 0, dmin = std::numeric_limits<double>::infinity();
   int count = 0;
