@@ -267,26 +267,32 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
   follow.max_stalled_outer = 1;
   out.inverted_after = untangle_hexes(mesh, roles, follow).inverted_after;
   // Putting the sliding vertices back on a curved surface can fold a thin padding hex the slide
-  // had shaped: the boundary vertices of hexes that end worse than they were and worse than
-  // opt.floor (harmed) go back where they were, and the interior follows them.
+  // had shaped: the vertices of hexes that end worse than they were and worse than opt.floor
+  // (harmed) go back where they were and stay there while the others follow.
   const HexMesh start{origin, mesh.H};
   Eigen::VectorXd before(mesh.H.rows());
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h) before[h] = hex_sj(start, static_cast<int>(h));
+  // (A tolerance of 0.02 on "worse" raised the mean of goathead 0.780 -> 0.786, horse 0.759 ->
+  // 0.761, and lowered spot's minimum 0.130 -> 0.122: not taken.)
   auto harmed = [&](Eigen::Index h) {
     const double sj = hex_sj(mesh, static_cast<int>(h));
-    return sj < before[h] && sj < opt.floor;
+    return (sj < before[h] && sj < opt.floor) || (sj <= 0 && before[h] > 0);
   };
+  std::vector<VertexRole> held = roles;
   for (int pass = 0; pass < opt.revert_passes; ++pass) {
     int reverted = 0;
     for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
       if (harmed(h))
         for (int k = 0; k < 8; ++k) {
           const int v = mesh.H(h, k);
-          if (roles[v] != VertexRole::Free && mesh.V.row(v) != origin.row(v)) mesh.V.row(v) = origin.row(v), ++reverted;
+          if (mesh.V.row(v) != origin.row(v)) {
+            mesh.V.row(v) = origin.row(v), ++reverted;
+            held[v] = VertexRole::Fixed;
+          }
         }
     if (reverted == 0) break;
     out.reverted += reverted;
-    out.inverted_after = untangle_hexes(mesh, roles, follow).inverted_after;
+    out.inverted_after = untangle_hexes(mesh, held, follow).inverted_after;
   }
   // Then the hexes still harmed go back whole, and so do those that this harms in turn: at worst
   // everything is back where it was, where no hex is harmed.

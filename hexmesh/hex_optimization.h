@@ -61,8 +61,10 @@ struct SlidingOptions {
   /// there a vertex that slides uncovers the tip or ridge it leaves. With it, spot's Hausdorff
   /// distance is the one without sliding (0.036) at 20, 30 and 45 degrees (mean 0.894, 0.898, 0.901).
   double max_bend_degrees = 45;
-  /// Rounds of putting back the boundary vertices of hexes the slide inverted, each followed by
-  /// untangle_hexes().
+  /// Rounds of putting back the vertices of the hexes the slide harmed, each followed by
+  /// untangle_hexes() of the others. Holding them there (instead of letting them follow) raised
+  /// the mean scaled Jacobian of horse 0.756 -> 0.759 and goathead 0.776 -> 0.780, and cut the
+  /// slide's time (horse 41 -> 28 s in all).
   int revert_passes = 2;
   /// Scaled Jacobian below which a hex that got worse counts as harmed: the least minimum.
   /// At 0.2 the sphere of the tests went from min 0.333 to 0.283.
@@ -76,12 +78,12 @@ struct SlidingOptions {
 /// surface triangle closest to them, Fixed ones with exactly two Fixed neighbours on the boundary
 /// (on a polycube edge) along the line of those two, other Fixed ones stay. After each slide the
 /// sliding vertices go back on `surface` (BoundaryProjector); then untangle_hexes() with the
-/// boundary held puts the interior after them. The boundary vertices of hexes whose scaled
-/// Jacobian ends lower than it was and lower than opt.floor (harmed) go back and the interior
-/// follows again, up to opt.revert_passes times; then every vertex of a hex still harmed goes
-/// back, until none is (`reverted` counts the vertices put back). So no hex ends below both its
-/// scaled Jacobian before and opt.floor: sliding never inverts a hex. A slide that lowers the mean
-/// scaled Jacobian is undone (`undone`).
+/// boundary held puts the interior after them. Then every vertex of the hexes whose scaled
+/// Jacobian ends lower than it was and lower than opt.floor, or inverted where it was not (harmed),
+/// goes back and is held while untangle_hexes() lets the others follow, up to opt.revert_passes
+/// times; then every vertex of a hex still harmed goes back, until none is (`reverted` counts the
+/// vertices put back). So no hex ends below both its scaled Jacobian before and opt.floor: sliding
+/// never inverts a hex. A slide that lowers the mean scaled Jacobian is undone (`undone`).
 /// @param roles  #V; OnSurface vertices must be on the boundary
 /// @throws InvalidInput if roles does not have #V entries or an OnSurface vertex is inside
 HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,

@@ -90,10 +90,12 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   t_untangle = std::chrono::steady_clock::now();
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
-  // Corners locked by surface vertices are left to smooth() and release_inverted(). Stopping at the
-  // first stalled outer iteration instead saved 5 s on 3holes (its mean scaled Jacobian and spot's
-  // unchanged, 0.851 and 0.869); not adopted without a measure over all meshes.
-  hex_untangle.max_stalled_outer = 3;
+  // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
+  // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
+  // at 10,000 cells with sliding, the quality of the 9 meshes that mesh is the same within the
+  // run-to-run noise (mean scaled Jacobian within 0.005, inverted hexes 1 more on horse, 6 fewer
+  // on fandisk) and the run is shorter: goathead 44 -> 25 s, horse 65 -> 41 s, fandisk 72 -> 41 s.
+  hex_untangle.max_stalled_outer = 1;
   r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
