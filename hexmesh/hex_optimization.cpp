@@ -167,6 +167,13 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
   return out;
 }
 
+// The normal of the triangle of `surface` closest to p.
+Eigen::Vector3d closest_normal(const SurfaceProjector& closest, const TriMesh& surface, const Eigen::Vector3d& p) {
+  const int f = closest.closest_face(p);
+  const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)), c = surface.V.row(surface.F(f, 2));
+  return (b - a).cross(c - a).normalized();
+}
+
 void check_roles(const char* what, const std::vector<VertexRole>& roles, const HexMesh& mesh) {
   if (roles.size() != static_cast<size_t>(mesh.V.rows()))
     throw InvalidInput(std::string(what) + ": " + std::to_string(roles.size()) + " roles for " +
@@ -198,12 +205,7 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
     }
   const SurfaceProjector closest(surface);
   const BoundaryProjector projector(surface, mesh);
-  // The normal of the surface triangle closest to vertex v.
-  auto surface_normal = [&](Eigen::Index v) {
-    const int f = closest.closest_face(mesh.V.row(v).transpose());
-    const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)), c = surface.V.row(surface.F(f, 2));
-    return Eigen::Vector3d((b - a).cross(c - a).normalized());
-  };
+  auto surface_normal = [&](Eigen::Index v) { return closest_normal(closest, surface, mesh.V.row(v).transpose()); };
   const Eigen::MatrixX3d origin = mesh.V;
   std::vector<double> leash(mesh.V.rows(), 0.0);
   {
@@ -326,7 +328,8 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
 namespace {
 
 // One release of the region around hex `seed`; true when it lowered the inverted count (sj updated).
-bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const BoundaryProjector& surface, const ReleaseOptions& opt,
+bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const BoundaryProjector& surface,
+                    const SurfaceProjector& closest, const TriMesh& input, const ReleaseOptions& opt,
                     const std::vector<std::vector<int>>& hexes, int seed, Eigen::VectorXd& sj, int& freed_count) {
   // The region: rings of hexes sharing a vertex, grown from the seed.
   std::vector<int> region{seed}, front{seed};
@@ -374,7 +377,23 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
   }
   if (freed.empty()) return false;
   load(mesh);
-  untangle_hexes(part, first, opt.untangle);
+  {
+    // The freed vertices slide in the tangent planes of the surface where they are: they untangle
+    // the region staying close to the surface, so putting them back on it changes little. Freed
+    // in 3D instead, at 10,000 cells, fandisk kept 20 inverted hexes (now 4), bunny 22 (10), horse
+    // 10 (8).
+    std::vector<char> fixed(global.size(), 1);
+    std::vector<Eigen::Matrix3d> moves(global.size(), Eigen::Matrix3d::Identity());
+    for (size_t i = 0; i < global.size(); ++i) {
+      if (first[i] != VertexRole::Free) continue;
+      fixed[i] = 0;
+      if (roles[global[i]] != VertexRole::Free) {
+        const Eigen::Vector3d n = closest_normal(closest, input, part.V.row(static_cast<Eigen::Index>(i)).transpose());
+        moves[i] -= n * n.transpose();
+      }
+    }
+    untangle_corners(part, fixed, opt.untangle, &moves);
+  }
   HexMesh trial = mesh;
   store(trial);
   surface.project_back(trial, freed, mesh.V);  // not across a thin part
@@ -422,8 +441,10 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
   if (out.inverted_before == 0) return out;
   const auto hexes = vertex_hexes(mesh);
   const BoundaryProjector projector(surface, mesh);
+  const SurfaceProjector closest(surface);
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-    if (sj[h] <= 0) out.kept = release_region(mesh, roles, projector, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
+    if (sj[h] <= 0)
+      out.kept = release_region(mesh, roles, projector, closest, surface, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
   out.inverted_after = static_cast<int>((sj.array() <= 0).count());
   return out;
 }

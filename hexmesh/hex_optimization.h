@@ -105,7 +105,8 @@ struct Release {
 /// Hexes left inverted after untangle_hexes() and smooth() are locked by their surface vertices.
 /// For each inverted hex in turn, a release frees the OnSurface and Fixed vertices of the inverted
 /// hexes in the region around it (opt.rings of hexes; everything outside stays), untangles the
-/// region, puts the freed vertices back on `surface` near where they were (BoundaryProjector),
+/// region with the freed vertices sliding in the tangent planes of `surface` where they are, puts
+/// them back on `surface` near where they were (BoundaryProjector),
 /// untangles the region's Free vertices again with the freed ones held on the surface, and keeps
 /// the result only when fewer of the region's hexes are inverted and no freed vertex slid farther
 /// than opt.max_slide of its edge length. Local, so its cost does not grow
