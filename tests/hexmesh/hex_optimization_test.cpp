@@ -21,6 +21,18 @@ std::vector<VertexRole> boundary_fixed(int n) {
   return roles;
 }
 
+// Roles as the pipeline gives them on test::hex_grid(n), the box [0, n]^3: box edges and corners
+// fixed, the other boundary vertices on the surface.
+std::vector<VertexRole> box_roles(const HexMesh& grid, int n) {
+  std::vector<VertexRole> roles(grid.V.rows(), VertexRole::Free);
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
+    int on_sides = 0;
+    for (int a = 0; a < 3; ++a) on_sides += grid.V(v, a) == 0 || grid.V(v, a) == n;
+    if (on_sides > 0) roles[v] = on_sides == 1 ? VertexRole::OnSurface : VertexRole::Fixed;
+  }
+  return roles;
+}
+
 TEST(UntangleHexes, PerfectGridStaysPerfect) {
   HexMesh grid = test::hex_grid(4);
   const HexMesh before = grid;
@@ -65,13 +77,7 @@ TEST(ReleaseInverted, FreesTheSurfaceVertexThatLocksInvertedHexes) {
   const int n = 3;
   HexMesh grid = test::hex_grid(n);
   const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
-  // Roles as the pipeline gives them: box edges and corners fixed, the other boundary vertices on the surface.
-  std::vector<VertexRole> roles(grid.V.rows(), VertexRole::Free);
-  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
-    int on_sides = 0;
-    for (int a = 0; a < 3; ++a) on_sides += grid.V(v, a) == 0 || grid.V(v, a) == n;
-    if (on_sides > 0) roles[v] = on_sides == 1 ? VertexRole::OnSurface : VertexRole::Fixed;
-  }
+  const std::vector<VertexRole> roles = box_roles(grid, n);
   // A top vertex slid on the surface past its neighbour: the hexes below it fold, and untangling
   // the Free vertices alone cannot unfold them.
   const int top = vertex(n, 1, 1, n);
@@ -116,14 +122,12 @@ TEST(SlideHexes, TangentialDisplacementsOnTheFacesAreUndone) {
   const int n = 6;
   HexMesh grid = test::hex_grid(n);
   const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
-  std::vector<VertexRole> roles(grid.V.rows(), VertexRole::Free);
+  const std::vector<VertexRole> roles = box_roles(grid, n);
   for (Eigen::Index v = 0; v < grid.V.rows(); ++v) {
-    int on_sides = 0, side_axis = 0;
+    if (roles[v] != VertexRole::OnSurface) continue;
+    int side_axis = 0;
     for (int a = 0; a < 3; ++a)
-      if (grid.V(v, a) == 0 || grid.V(v, a) == n) ++on_sides, side_axis = a;
-    if (on_sides == 0) continue;
-    roles[v] = on_sides == 1 ? VertexRole::OnSurface : VertexRole::Fixed;
-    if (on_sides != 1) continue;
+      if (grid.V(v, a) == 0 || grid.V(v, a) == n) side_axis = a;
     // Away from the box edges (there the surface bends and vertices hold), a swirl along the face.
     const int a = (side_axis + 1) % 3, b = (side_axis + 2) % 3;
     const double x = grid.V(v, a), y = grid.V(v, b);
