@@ -210,10 +210,20 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(j["volume_map"]["inverted_tets"], 0);
   for (const char* key : {"min_scaled_jacobian", "mean_scaled_jacobian", "inverted", "hausdorff_relative"})
     EXPECT_TRUE(j["hex"].contains(key)) << key;
-  for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
+  for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
   const VolumeMesh tets = read_volume_mesh(dir + "/keep/tets.vtu");
   ASSERT_FALSE(tets.point_data.empty());
   EXPECT_EQ(tets.point_data[0].name, "polycube");
+  // The integer grid on the polycube, each vertex with where it ended: the mesh's first vertices
+  // (the padding layer's come after them).
+  const VolumeMesh grid = read_volume_mesh(dir + "/keep/grid.vtu");
+  ASSERT_FALSE(grid.point_data.empty());
+  EXPECT_EQ(grid.point_data[0].name, "solid");
+  EXPECT_GT(grid.H.rows(), 0);
+  EXPECT_LT(grid.H.rows(), m.H.rows());
+  EXPECT_TRUE((grid.V.array() == grid.V.array().round()).all());
+  ASSERT_LE(grid.V.rows(), m.V.rows());
+  EXPECT_LT((grid.point_data[0].values - m.V.topRows(grid.V.rows())).cwiseAbs().maxCoeff(), 1e-5);
   // The quality command agrees with the report.
   const auto q = run_polyhex("--quiet quality --json " + dir + "/sphere.vtk");
   ASSERT_EQ(q.exit_code, 0) << q.err;
