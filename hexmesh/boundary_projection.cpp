@@ -140,4 +140,8 @@ void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vert
   }
 }
 
+Eigen::Vector3d BoundaryProjector::normal_at(const Eigen::Vector3d& p) const {
+  return impl_->local.normal(impl_->projector.closest_face(p));
+}
+
 }  // namespace polyhex

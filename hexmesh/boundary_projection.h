@@ -24,6 +24,8 @@ class BoundaryProjector {
   /// @throws InvalidInput if the sizes are not the ones given at construction or a vertex is not
   ///         on the boundary
   void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from) const;
+  /// The unit normal of the surface triangle closest to p (zero for a degenerate triangle).
+  Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const;
 
  private:
   struct Impl;

@@ -167,13 +167,6 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
   return out;
 }
 
-// The normal of the triangle of `surface` closest to p.
-Eigen::Vector3d closest_normal(const SurfaceProjector& closest, const TriMesh& surface, const Eigen::Vector3d& p) {
-  const int f = closest.closest_face(p);
-  const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)), c = surface.V.row(surface.F(f, 2));
-  return (b - a).cross(c - a).normalized();
-}
-
 void check_roles(const char* what, const std::vector<VertexRole>& roles, const HexMesh& mesh) {
   if (roles.size() != static_cast<size_t>(mesh.V.rows()))
     throw InvalidInput(std::string(what) + ": " + std::to_string(roles.size()) + " roles for " +
@@ -203,9 +196,8 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
         if (std::find(fixed_neighbours[a].begin(), fixed_neighbours[a].end(), b) == fixed_neighbours[a].end())
           fixed_neighbours[a].push_back(b);
     }
-  const SurfaceProjector closest(surface);
   const BoundaryProjector projector(surface, mesh);
-  auto surface_normal = [&](Eigen::Index v) { return closest_normal(closest, surface, mesh.V.row(v).transpose()); };
+  auto surface_normal = [&](Eigen::Index v) { return projector.normal_at(mesh.V.row(v).transpose()); };
   const Eigen::MatrixX3d origin = mesh.V;
   std::vector<double> leash(mesh.V.rows(), 0.0);
   {
@@ -328,8 +320,7 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
 namespace {
 
 // One release of the region around hex `seed`; true when it lowered the inverted count (sj updated).
-bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const BoundaryProjector& surface,
-                    const SurfaceProjector& closest, const TriMesh& input, const ReleaseOptions& opt,
+bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const BoundaryProjector& surface, const ReleaseOptions& opt,
                     const std::vector<std::vector<int>>& hexes, int seed, Eigen::VectorXd& sj, int& freed_count) {
   // The region: rings of hexes sharing a vertex, grown from the seed.
   std::vector<int> region{seed}, front{seed};
@@ -388,7 +379,7 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
       if (first[i] != VertexRole::Free) continue;
       fixed[i] = 0;
       if (roles[global[i]] != VertexRole::Free) {
-        const Eigen::Vector3d n = closest_normal(closest, input, part.V.row(static_cast<Eigen::Index>(i)).transpose());
+        const Eigen::Vector3d n = surface.normal_at(part.V.row(static_cast<Eigen::Index>(i)).transpose());
         moves[i] -= n * n.transpose();
       }
     }
@@ -441,10 +432,8 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
   if (out.inverted_before == 0) return out;
   const auto hexes = vertex_hexes(mesh);
   const BoundaryProjector projector(surface, mesh);
-  const SurfaceProjector closest(surface);
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-    if (sj[h] <= 0)
-      out.kept = release_region(mesh, roles, projector, closest, surface, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
+    if (sj[h] <= 0) out.kept = release_region(mesh, roles, projector, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
   out.inverted_after = static_cast<int>((sj.array() <= 0).count());
   return out;
 }
