@@ -51,7 +51,7 @@ struct HexPipelineResult {
   QualityReport quality;
   double hausdorff_relative = 0;     ///< hex boundary vs input surface, over the input's bounding-box diagonal
   double seconds_quantize = 0, seconds_extract = 0;
-  double seconds_optimize = 0;     ///< padding, untangle_hexes() and smoothing
+  double seconds_optimize = 0;     ///< padding, untangle_hexes(), smoothing, release and sliding
 };
 
 /// @param surface  validated, outward, one component; `genus` its genus
