@@ -29,6 +29,19 @@ std::vector<std::vector<int>> vertex_hexes(const HexMesh& m) {
   return out;
 }
 
+// Hex corners (of the 8 per hex) whose frame has a non-positive determinant, as untangle_hexes()
+// counts them.
+int inverted_corners(const HexMesh& m) {
+  int count = 0;
+  for (Eigen::Index h = 0; h < m.H.rows(); ++h)
+    for (const auto& frame : kHexCornerFrames) {
+      Eigen::Matrix3d E;
+      for (int k = 0; k < 3; ++k) E.col(k) = (m.V.row(m.H(h, frame[k + 1])) - m.V.row(m.H(h, frame[0]))).transpose();
+      count += E.determinant() <= 0;
+    }
+  return count;
+}
+
 double min_sj(const HexMesh& m, const std::vector<int>& hexes) {
   double q = 1;
   for (int h : hexes) q = std::min(q, hex_sj(m, h));
@@ -259,13 +272,11 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
   UntangleOptions follow = opt.untangle;
   follow.max_outer = std::min(follow.max_outer, 2);
   follow.max_stalled_outer = 1;
-  out.inverted_after = untangle_hexes(mesh, roles, follow).inverted_after;
+  untangle_hexes(mesh, roles, follow);
   // Putting the sliding vertices back on a curved surface can fold a thin padding hex the slide
   // had shaped: the vertices of hexes that end worse than they were and worse than opt.floor
   // (harmed) go back where they were and stay there while the others follow.
-  const HexMesh start{origin, mesh.H};
-  Eigen::VectorXd before(mesh.H.rows());
-  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h) before[h] = hex_sj(start, static_cast<int>(h));
+  const Eigen::VectorXd before = scaled_jacobians(HexMesh{origin, mesh.H});
   // (A tolerance of 0.02 on "worse" raised the mean of goathead 0.780 -> 0.786, horse 0.759 ->
   // 0.761, and lowered spot's minimum 0.130 -> 0.122: not taken.)
   auto harmed = [&](Eigen::Index h) {
@@ -286,7 +297,7 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
         }
     if (reverted == 0) break;
     out.reverted += reverted;
-    out.inverted_after = untangle_hexes(mesh, held, follow).inverted_after;
+    untangle_hexes(mesh, held, follow);
   }
   // Then the hexes still harmed go back whole, and so do those that this harms in turn: at worst
   // everything is back where it was, where no hex is harmed.
@@ -308,12 +319,11 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
   }
   // A slide that lowers the mean scaled Jacobian (it shapes the corner tets, not the scaled
   // Jacobian itself: on horse the mean went from 0.756 to 0.744) is undone.
-  const Eigen::VectorXd after = scaled_jacobians(mesh);
-  if (after.mean() < before.mean()) {
+  if (scaled_jacobians(mesh).mean() < before.mean()) {
     mesh.V = origin;
     out.undone = true;
   }
-  out.inverted_after = static_cast<int>((scaled_jacobians(mesh).array() <= 0).count());
+  out.inverted_after = inverted_corners(mesh);
   return out;
 }
 
