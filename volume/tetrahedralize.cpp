@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "needle_split.h"
 
 namespace polyhex {
 namespace {
@@ -126,36 +127,40 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   // over three of them that are (to rounding) collinear, as the layout's edge splits leave them
   // (the livesu2015 dragon at 60 corners: a face of area 3e-17 next to 4e-4, volume 2e-19):
   // dropping it changes neither the solid nor which vertices are on the boundary, so the map is
-  // the same. Any other flat tet is TetGen's failure (every later stage would refuse it as the
-  // caller's invalid input).
+  // the same. Then the tets with a needle face (a run of collinear surface vertices that TetGen
+  // joins, as straight layout paths across flat parts leave them: 242 of 190,093 tets on
+  // fertility's surface map at 234 corners, most with a Steiner vertex) go by splitting the
+  // needle's long edge at its middle vertex (split_needle_edges()). Any other flat tet is TetGen's
+  // failure (every later stage would refuse it as the caller's invalid input).
   const Eigen::Index input_points = in.numberofpoints;
-  std::vector<Eigen::Index> kept;
-  int flat = 0;
-  for (Eigen::Index t = 0; t < T.rows(); ++t) {
-    const double volume = tet_signed_volume(V.row(T(t, 0)), V.row(T(t, 1)), V.row(T(t, 2)), V.row(T(t, 3)));
+  auto sliver = [&](const Eigen::RowVector4i& q) {
+    const double volume = tet_signed_volume(V.row(q(0)), V.row(q(1)), V.row(q(2)), V.row(q(3)));
     double longest = 0;
     for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (V.row(T(t, i)) - V.row(T(t, j))).norm());
+      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (V.row(q(i)) - V.row(q(j))).norm());
     // Also the slivers positive by a rounding (1e-19 there): split by presplit(), they give flat tets.
-    const bool sliver = !(volume > 1e-12 * longest * longest * longest);
-    if (!sliver) {
-      kept.push_back(t);
-    } else if ((T.row(t).array() >= input_points).any()) {
-      if (!(volume > 0)) ++flat;
-      else kept.push_back(t);  // a thin tet with an interior vertex is a tet like any other
-    }
-  }
+    return !(volume > 1e-12 * longest * longest * longest);
+  };
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+    if (!sliver(T.row(t)) || (T.row(t).array() >= input_points).any()) kept.push_back(t);
+  result.dropped_slivers = static_cast<int>(T.rows() - static_cast<Eigen::Index>(kept.size()));
+  m.V = V;
+  m.T = T(kept, Eigen::all);
+  NeedleSplit needles = split_needle_edges(m);
+  result.needle_edges = needles.edges;
+  int flat = 0;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
+    flat += !(tet_signed_volume(V.row(m.T(t, 0)), V.row(m.T(t, 1)), V.row(m.T(t, 2)), V.row(m.T(t, 3))) > 0);
   if (flat > 0)
     throw MeshingError("tetrahedralize: TetGen returned " + std::to_string(flat) + " of " + std::to_string(T.rows()) +
                        " tets with no positive volume (switches " + switches + ")");
-  m.V = V;
-  m.T = T(kept, Eigen::all);
-  result.dropped_slivers = static_cast<int>(T.rows() - static_cast<Eigen::Index>(kept.size()));
+  for (int& p : needles.parent) p = static_cast<int>(kept[static_cast<size_t>(p)]);
   result.region = Eigen::VectorXi::Zero(m.T.rows());
   if (counts[2] > 0)
-    for (size_t i = 0; i < kept.size(); ++i)
-      result.region(static_cast<Eigen::Index>(i)) =
-          static_cast<int>(std::lround(attributes[static_cast<size_t>(kept[i]) * static_cast<size_t>(counts[2])]));
+    for (size_t i = 0; i < needles.parent.size(); ++i)
+      result.region(static_cast<Eigen::Index>(i)) = static_cast<int>(
+          std::lround(attributes[static_cast<size_t>(needles.parent[i]) * static_cast<size_t>(counts[2])]));
   return result;
 }
 

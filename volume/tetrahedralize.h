@@ -23,6 +23,7 @@ struct RegionTetMesh {
   TetMesh mesh;            ///< the first #surfaces.V vertices are the input's, in order and unmoved
   Eigen::VectorXi region;  ///< #mesh.T label of each tet: the label of the region point of its region
   int dropped_slivers = 0; ///< tets of four input vertices, flat in double precision, left out
+  int needle_edges = 0;    ///< edges split to remove tets with a needle face (split_needle_edges())
 };
 
 /// The tets of a solid bounded by the outermost of several closed surfaces given together in

@@ -100,6 +100,8 @@ RegionSplit presplit_regions(const TetMesh& mesh, const Eigen::VectorXi& region)
 VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eigen::MatrixX3d& all_images,
                      const VolumeMapOptions& opt, VolumeMap map) {
   auto t0 = Clock::now();
+  map.dropped_slivers = solid.dropped_slivers;
+  map.needle_edges = solid.needle_edges;
   RegionSplit split = presplit_regions(solid.mesh, solid.region);
   map.tets = std::move(split.mesh);
   map.region = std::move(split.region);
@@ -206,9 +208,7 @@ VolumeMap map_volume(const TriMesh& surface, const Eigen::MatrixX3d& boundary_im
   TetrahedralizeOptions topt;
   topt.max_volume = opt.max_volume > 0 ? opt.max_volume : automatic_max_volume(surface);
   const auto t0 = Clock::now();
-  RegionTetMesh solid;
-  solid.mesh = tetrahedralize(surface, topt);
-  solid.region = Eigen::VectorXi::Zero(solid.mesh.T.rows());
+  RegionTetMesh solid = tetrahedralize_regions(surface, Eigen::MatrixX3d(0, 3), Eigen::VectorXi(0), topt);
   map.seconds_tetrahedralize = seconds_since(t0);
   return finish_map(std::move(solid), surface, boundary_image, opt, std::move(map));
 }

@@ -31,6 +31,7 @@ struct VolumeMap {
   Eigen::VectorXi region;     ///< #tets.T region label (0 = outermost layer) — all 0 for one surface
   int inverted_before = 0, inverted_after = 0;  ///< image tets with volume <= 0 before/after untangling
   int split_edges = 0, split_faces = 0, split_tets = 0;  ///< presplit() counts
+  int dropped_slivers = 0, needle_edges = 0;  ///< TetGen's output repaired (RegionTetMesh)
   /// The factorized Laplacian of `tets` with the boundary fixed: the untangling's preconditioner,
   /// kept for untangling the same mesh again (after quantization) without factorizing again.
   std::shared_ptr<const HarmonicMap> harmonic;
