@@ -1,12 +1,20 @@
 #include "mesh.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace polyhex {
 
 double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                          const Eigen::Vector3d& d) {
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
+}
+
+double tet_relative_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                           const Eigen::Vector3d& d) {
+  const double longest = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (d - a).squaredNorm(),
+                                   (c - b).squaredNorm(), (d - b).squaredNorm(), (d - c).squaredNorm()});
+  return longest > 0 ? tet_signed_volume(a, b, c, d) / (longest * std::sqrt(longest)) : 0.0;
 }
 
 double signed_volume(const TriMesh& mesh) {

@@ -34,6 +34,11 @@ struct HexMesh {
 double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                          const Eigen::Vector3d& d);
 
+/// tet_signed_volume() over the cube of the tet's longest edge (0 for a point): 1/(6 sqrt 2) for a
+/// regular tet, about 0 for a sliver; the scale-free flatness test of the volume stage.
+double tet_relative_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                           const Eigen::Vector3d& d);
+
 /// Signed volume enclosed by a closed triangle surface (divergence theorem); positive when outward.
 double signed_volume(const TriMesh& mesh);
 

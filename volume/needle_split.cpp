@@ -1,7 +1,6 @@
 #include "needle_split.h"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
 #include <cstdint>
 #include <numeric>
@@ -64,13 +63,8 @@ NeedleSplit split_needle_edges(TetMesh& mesh, const NeedleSplitOptions& opt) {
   NeedleSplit out;
   out.parent.resize(tets.size());
   std::iota(out.parent.begin(), out.parent.end(), 0);
-  // Volume over the longest edge cubed: positive and above opt.flat for a tet that is not flat.
   auto relative_volume = [&](const Tet& q) {
-    double longest = 0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (mesh.V.row(q[i]) - mesh.V.row(q[j])).squaredNorm());
-    const double volume = tet_signed_volume(mesh.V.row(q[0]), mesh.V.row(q[1]), mesh.V.row(q[2]), mesh.V.row(q[3]));
-    return longest > 0 ? volume / (longest * std::sqrt(longest)) : 0.0;
+    return tet_relative_volume(mesh.V.row(q[0]), mesh.V.row(q[1]), mesh.V.row(q[2]), mesh.V.row(q[3]));
   };
 
   for (int pass = 0; pass < opt.max_passes; ++pass) {
@@ -131,10 +125,13 @@ NeedleSplit split_needle_edges(TetMesh& mesh, const NeedleSplitOptions& opt) {
     out.parent = std::move(next_parent);
   }
 
+  std::vector<std::vector<int>> tets_of(static_cast<size_t>(mesh.V.rows()));
+  for (size_t t = 0; t < tets.size(); ++t)
+    for (int v : tets[t]) tets_of[static_cast<size_t>(v)].push_back(static_cast<int>(t));
   std::unordered_set<int> with_needle;
   for (const Needle& n : needles(mesh.V, tets, opt.needle))
-    for (size_t t = 0; t < tets.size(); ++t)
-      if (has(tets[t], n.u) && has(tets[t], n.v) && has(tets[t], n.w)) with_needle.insert(static_cast<int>(t));
+    for (int t : tets_of[static_cast<size_t>(n.u)])
+      if (has(tets[static_cast<size_t>(t)], n.v) && has(tets[static_cast<size_t>(t)], n.w)) with_needle.insert(t);
   out.left = static_cast<int>(with_needle.size());
   mesh.T.resize(static_cast<Eigen::Index>(tets.size()), 4);
   for (size_t t = 0; t < tets.size(); ++t)

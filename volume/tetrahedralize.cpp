@@ -133,13 +133,10 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   // needle's long edge at its middle vertex (split_needle_edges()). Any other flat tet is TetGen's
   // failure (every later stage would refuse it as the caller's invalid input).
   const Eigen::Index input_points = in.numberofpoints;
+  // Also the slivers positive by a rounding (1e-19 there): split by presplit(), they give flat tets.
+  const NeedleSplitOptions needle_options;
   auto sliver = [&](const Eigen::RowVector4i& q) {
-    const double volume = tet_signed_volume(V.row(q(0)), V.row(q(1)), V.row(q(2)), V.row(q(3)));
-    double longest = 0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (V.row(q(i)) - V.row(q(j))).norm());
-    // Also the slivers positive by a rounding (1e-19 there): split by presplit(), they give flat tets.
-    return !(volume > 1e-12 * longest * longest * longest);
+    return !(tet_relative_volume(V.row(q(0)), V.row(q(1)), V.row(q(2)), V.row(q(3))) > needle_options.flat);
   };
   std::vector<Eigen::Index> kept;
   for (Eigen::Index t = 0; t < T.rows(); ++t)
@@ -147,7 +144,7 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   result.dropped_slivers = static_cast<int>(T.rows() - static_cast<Eigen::Index>(kept.size()));
   m.V = V;
   m.T = T(kept, Eigen::all);
-  NeedleSplit needles = split_needle_edges(m);
+  NeedleSplit needles = split_needle_edges(m, needle_options);
   result.needle_edges = needles.edges;
   int flat = 0;
   for (Eigen::Index t = 0; t < m.T.rows(); ++t)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "support/test_support.h"
 
 namespace polyhex {
@@ -19,6 +21,15 @@ TEST(MeshConventions, OutwardBoxHasPositiveVolume) {
 TEST(MeshConventions, VtkTetOrderIsPositive) {
   EXPECT_NEAR(tet_signed_volume({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}), 1.0 / 6.0, 1e-15);
   EXPECT_LT(tet_signed_volume({0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 0, 1}), 0);
+}
+
+TEST(MeshConventions, RelativeVolumeIsScaleFreeAndSigned) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0.5, std::sqrt(3.0) / 2, 0), d(0.5, std::sqrt(3.0) / 6, std::sqrt(2.0 / 3.0));
+  EXPECT_NEAR(tet_relative_volume(a, b, c, d), 1 / (6 * std::sqrt(2.0)), 1e-15);  // regular
+  EXPECT_NEAR(tet_relative_volume(1e-3 * a, 1e-3 * b, 1e-3 * c, 1e-3 * d), 1 / (6 * std::sqrt(2.0)), 1e-12);
+  EXPECT_NEAR(tet_relative_volume(a, c, b, d), -1 / (6 * std::sqrt(2.0)), 1e-15);  // inverted
+  EXPECT_LT(std::abs(tet_relative_volume(a, b, c, Eigen::Vector3d(0.3, 0.2, 1e-13))), 1e-12);  // sliver
+  EXPECT_EQ(tet_relative_volume(a, a, a, a), 0.0);
 }
 
 TEST(MeshConventions, VolumeIsTranslationInvariant) {
