@@ -129,8 +129,8 @@ RegionTetMesh isolated_tetgen(std::string switches, tetgenio& in, bool regions) 
   // dropping it changes neither the solid nor which vertices are on the boundary, so the map is
   // the same. Then the tets with a needle face (a run of collinear surface vertices that TetGen
   // joins, as straight layout paths across flat parts leave them: 242 of 190,093 tets on
-  // fertility's surface map at 234 corners, most with a Steiner vertex) go by splitting the
-  // needle's long edge at its middle vertex (split_needle_edges()). Any other flat tet is TetGen's
+  // fertility's surface map at 234 corners, 56 of them with a Steiner vertex; after the drop, 45
+  // remain) go by splitting the needle's long edge at its middle vertex (split_needle_edges()). Any other flat tet is TetGen's
   // failure (every later stage would refuse it as the caller's invalid input).
   const Eigen::Index input_points = in.numberofpoints;
   // Also the slivers positive by a rounding (1e-19 there): split by presplit(), they give flat tets.
