@@ -4,6 +4,7 @@ add_library(polyhex_hexmesh
   hex_extraction.cpp
   boundary_projection.cpp
   hex_optimization.cpp
+  quad_smoothing.cpp
   hex_pipeline.cpp)
 add_library(polyhex::hexmesh ALIAS polyhex_hexmesh)
 target_link_libraries(polyhex_hexmesh PUBLIC polyhex::volume)

@@ -142,4 +142,22 @@ Eigen::MatrixX4i hex_boundary(const HexArray& H) {
   return B;
 }
 
+TriMesh quad_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& Q) {
+  TriMesh out;
+  out.V = V;
+  out.F.resize(2 * Q.rows(), 3);
+  for (Eigen::Index q = 0; q < Q.rows(); ++q) {
+    out.F.row(2 * q) << Q(q, 0), Q(q, 1), Q(q, 2);
+    out.F.row(2 * q + 1) << Q(q, 0), Q(q, 2), Q(q, 3);
+  }
+  return out;
+}
+
+std::vector<std::vector<int>> vertex_hexes(const HexMesh& mesh) {
+  std::vector<std::vector<int>> out(mesh.V.rows());
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
+    for (int k = 0; k < 8; ++k) out[mesh.H(h, k)].push_back(static_cast<int>(h));
+  return out;
+}
+
 }  // namespace polyhex

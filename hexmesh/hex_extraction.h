@@ -42,4 +42,10 @@ HexExtraction extract_hexes(const Eigen::MatrixX3d& quantized_corners, const Eig
 /// The boundary faces of a hex mesh (faces used by one hex), outward, as quads.
 Eigen::MatrixX4i hex_boundary(const HexArray& H);
 
+/// Each quad of Q split into two triangles along its 0-2 diagonal; all of V is kept.
+TriMesh quad_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& Q);
+
+/// The hexes around each vertex, ascending.
+std::vector<std::vector<int>> vertex_hexes(const HexMesh& mesh);
+
 }  // namespace polyhex

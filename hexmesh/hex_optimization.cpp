@@ -22,13 +22,6 @@ double hex_sj(const HexMesh& m, int h) {
   return hex_scaled_jacobian(X);
 }
 
-std::vector<std::vector<int>> vertex_hexes(const HexMesh& m) {
-  std::vector<std::vector<int>> out(m.V.rows());
-  for (Eigen::Index h = 0; h < m.H.rows(); ++h)
-    for (int k = 0; k < 8; ++k) out[m.H(h, k)].push_back(static_cast<int>(h));
-  return out;
-}
-
 // Hex corners (of the 8 per hex) whose frame has a non-positive determinant, as untangle_hexes()
 // counts them.
 int inverted_corners(const HexMesh& m) {

@@ -7,6 +7,7 @@
 #include "core/progress.h"
 #include "core/exact_geometry.h"
 #include "hexmesh/boundary_projection.h"
+#include "hexmesh/quad_smoothing.h"
 #include "volume/harmonic_map.h"
 #include "volume/tet_laplacian.h"
 #include "volume/untangle.h"
@@ -87,6 +88,31 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     for (Eigen::Index v = 0; v < grid_vertices; ++v)
       if (on_grid_boundary[v]) roles[v] = feature[v] ? VertexRole::Fixed : VertexRole::OnSurface;
   }
+  const Eigen::MatrixX3d unsmoothed = r.hexes.hex.V;
+  if (opt.quad_smoothing.iterations > 0) {
+    // A polycube edge or corner on a smooth part of the surface is no feature of the solid: its
+    // vertices move like the others (on spot the quads along polycube edges, 22 degrees from
+    // square on average, stay 22 if they are held, 12 if they move). Near a crease they stay.
+    const auto t_quads = std::chrono::steady_clock::now();
+    const std::vector<char> near = near_creases(r.hexes.hex, surface, opt.quad_smoothing);
+    for (size_t v = 0; v < roles.size(); ++v)
+      if (roles[v] == VertexRole::Fixed && !near[v]) roles[v] = VertexRole::OnSurface;
+    r.quad_smoothing = smooth_boundary_quads(r.hexes.hex, roles, surface, opt.quad_smoothing);
+    // The padding hexes keep their shape: each inner vertex moves with its outer copy (measured
+    // with square targets and leash 1: goathead's untangling then started from 568 inverted
+    // corners, not 3,373, and the run took 32 s, not 44; fandisk ended with 0 inverted hexes, not 9).
+    if (opt.padding) {
+      std::vector<char> carried(r.hexes.hex.V.rows(), 0);
+      for (Eigen::Index h = r.hexes.hex.H.rows() - B0.rows(); h < r.hexes.hex.H.rows(); ++h)
+        for (int k = 0; k < 4; ++k) {
+          const int inner = r.hexes.hex.H(h, k), outer = r.hexes.hex.H(h, k + 4);
+          if (carried[inner]) continue;
+          carried[inner] = 1;
+          r.hexes.hex.V.row(inner) += r.hexes.hex.V.row(outer) - unsmoothed.row(outer);
+        }
+    }
+    r.seconds_quad_smoothing = seconds_since(t_quads);
+  }
   t_untangle = std::chrono::steady_clock::now();
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
@@ -97,6 +123,16 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // on fandisk) and the run is shorter: goathead 44 -> 25 s, horse 65 -> 41 s, fandisk 72 -> 41 s.
   hex_untangle.max_stalled_outer = 1;
   r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
+  // Where the smoothed boundary leaves hexes inverted, the map's boundary goes back around them
+  // and the interior follows: a short untangle, started close to its end.
+  UntangleOptions follow = hex_untangle;
+  follow.max_outer = std::min(follow.max_outer, 2);
+  for (int pass = 0; pass < opt.put_back_passes && opt.quad_smoothing.iterations > 0; ++pass) {
+    const int back = put_back_near_inverted(r.hexes.hex, unsmoothed, opt.put_back_rings);
+    if (back == 0) break;
+    r.put_back_near_inverted += back;
+    r.untangling.inverted_after = untangle_hexes(r.hexes.hex, roles, follow).inverted_after;
+  }
   r.seconds_untangle_hexes = seconds_since(t_untangle);
   const SurfaceProjector projector(surface);
   if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
@@ -120,13 +156,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);
   const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);
-  TriMesh boundary;
-  boundary.V = r.hexes.hex.V;
-  boundary.F.resize(2 * B.rows(), 3);
-  for (Eigen::Index q = 0; q < B.rows(); ++q) {
-    boundary.F.row(2 * q) << B(q, 0), B(q, 1), B(q, 2);
-    boundary.F.row(2 * q + 1) << B(q, 0), B(q, 2), B(q, 3);
-  }
+  const TriMesh boundary = quad_triangles(r.hexes.hex.V, B);
   // Only the boundary vertices, so interior grid vertices do not count as boundary samples.
   std::vector<char> used(boundary.V.rows(), 0);
   for (Eigen::Index i = 0; i < B.size(); ++i) used[B.data()[i]] = 1;

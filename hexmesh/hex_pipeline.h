@@ -3,6 +3,7 @@
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_optimization.h"
 #include "hexmesh/hex_quality.h"
+#include "hexmesh/quad_smoothing.h"
 #include "surface/polycube_map.h"
 #include "volume/volume_map.h"
 
@@ -28,6 +29,14 @@ struct HexPipelineOptions {
   bool padding = true;     ///< --no-padding skips the boundary layer
   VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
   SlidingOptions sliding;  ///< boundary vertices sliding on the surface after untangling (--no-sliding: rounds 0)
+  /// Boundary quads relaxed towards squares before untangling (iterations 0: not), polycube
+  /// edge and corner vertices away from creases with them. At 10,000 cells (bench/hex.md, min /
+  /// mean scaled Jacobian, inverted hexes, before -> after): spot 0.130 / 0.891 / 0 -> 0.325 /
+  /// 0.916 / 0, two-torus 0.036 / 0.937 / 0 -> 0.492 / 0.948 / 0, fandisk -0.521 / 0.768 / 4 ->
+  /// 0.001 / 0.816 / 0, horse -0.330 / 0.758 / 8 -> 0.010 / 0.814 / 0, bunny 15 -> 9 inverted.
+  QuadSmoothingOptions quad_smoothing;
+  int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
+  int put_back_passes = 3;  ///< each followed by untangle_hexes()
   int smoothing_sweeps = 30;
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
@@ -41,6 +50,9 @@ struct HexPipelineResult {
   int inverted_after_quantization = 0;  ///< image tets inverted by the quantization, before untangling them
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)
   double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
+  QuadSmoothing quad_smoothing;   ///< of the boundary quads, before untangling
+  int put_back_near_inverted = 0; ///< smoothed boundary vertices put back around inverted hexes
+  double seconds_quad_smoothing = 0;
   HexUntangling untangling;       ///< of the padded hexes' interior, before smoothing
   HexUntangling sliding;          ///< of slide_hexes(), after the untangling
   double seconds_untangle_hexes = 0;  ///< untangle_hexes() of the padded mesh
