@@ -173,13 +173,13 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
   return out;
 }
 
+}  // namespace
+
 void check_roles(const char* what, const std::vector<VertexRole>& roles, const HexMesh& mesh) {
   if (roles.size() != static_cast<size_t>(mesh.V.rows()))
     throw InvalidInput(std::string(what) + ": " + std::to_string(roles.size()) + " roles for " +
                        std::to_string(mesh.V.rows()) + " vertices");
 }
-
-}  // namespace
 
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt) {
   check_roles("untangle_hexes", roles, mesh);
@@ -426,9 +426,7 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
 
 Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
                          const ReleaseOptions& opt) {
-  if (roles.size() != static_cast<size_t>(mesh.V.rows()))
-    throw InvalidInput("release_inverted: " + std::to_string(roles.size()) + " roles for " +
-                       std::to_string(mesh.V.rows()) + " vertices");
+  check_roles("release_inverted", roles, mesh);
   Release out;
   Eigen::VectorXd sj = scaled_jacobians(mesh);
   out.inverted_before = static_cast<int>((sj.array() <= 0).count());

@@ -41,6 +41,9 @@ struct HexUntangling {
   bool undone = false;      ///< slide_hexes() only: the slide lowered the mean scaled Jacobian and was undone
 };
 
+/// @throws InvalidInput naming `what` if roles does not have #mesh.V entries
+void check_roles(const char* what, const std::vector<VertexRole>& roles, const HexMesh& mesh);
+
 /// Untangles and shapes the hexes by moving the Free vertices (the others stay): untangle() over
 /// the 8 corner tets of every hex (corner and its three edge neighbours, the frames of the scaled
 /// Jacobian), each aiming at a cube corner of the hex's mean edge length, preconditioned by the

@@ -89,9 +89,7 @@ std::vector<char> near_creases(const HexMesh& mesh, const TriMesh& surface, cons
 
 QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
                                     const QuadSmoothingOptions& opt) {
-  if (roles.size() != static_cast<size_t>(mesh.V.rows()))
-    throw InvalidInput("smooth_boundary_quads: " + std::to_string(roles.size()) + " roles for " +
-                       std::to_string(mesh.V.rows()) + " vertices");
+  check_roles("smooth_boundary_quads", roles, mesh);
   QuadSmoothing out;
   const Eigen::MatrixX4i B = hex_boundary(mesh.H);
   std::vector<std::vector<std::pair<int, int>>> corners(mesh.V.rows());  // (quad, corner index) per vertex
