@@ -31,9 +31,10 @@ struct HexPipelineOptions {
   SlidingOptions sliding;  ///< boundary vertices sliding on the surface after untangling (--no-sliding: rounds 0)
   /// Boundary quads relaxed towards squares before untangling (iterations 0: not), polycube
   /// edge and corner vertices away from creases with them. At 10,000 cells (bench/hex.md, min /
-  /// mean scaled Jacobian, inverted hexes, before -> after): spot 0.130 / 0.891 / 0 -> 0.325 /
-  /// 0.916 / 0, two-torus 0.036 / 0.937 / 0 -> 0.492 / 0.948 / 0, fandisk -0.521 / 0.768 / 4 ->
-  /// 0.001 / 0.816 / 0, horse -0.330 / 0.758 / 8 -> 0.010 / 0.814 / 0, bunny 15 -> 9 inverted.
+  /// mean scaled Jacobian / inverted hexes, before -> after): spot 0.130 / 0.891 / 0 -> 0.161 /
+  /// 0.918 / 0, two-torus 0.036 / 0.937 / 0 -> 0.546 / 0.949 / 0, horse -0.330 / 0.758 / 8 ->
+  /// 0.010 / 0.812 / 0, fandisk 4 -> 2 and bunny 15 -> 5 inverted; horse's Hausdorff distance
+  /// 0.090 -> 0.104 of the diagonal, the others' within 0.001.
   QuadSmoothingOptions quad_smoothing;
   int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
   int put_back_passes = 3;  ///< each followed by untangle_hexes()
