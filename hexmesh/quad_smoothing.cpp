@@ -121,7 +121,8 @@ QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>
   // quads meet on a smooth part of the surface (three squares there leave one quad with 180).
   // Near a crease whose angles add up to less than 330 degrees, the n-th part of those angles
   // (90 at the corner of a box). Measured at 10,000 cells, inverted hexes of fandisk / bunny:
-  // squares near creases 9 / -, the n-th part of the angles near creases 7 / 5, everywhere 7 / 13.
+  // this rule 2 / 5; squares near creases 9 / -; the n-th part of the angles near creases (any
+  // sum) 7 / 5, everywhere 7 / 13.
   // Corners as complex numbers in the quad's plane, counter-clockwise, centred.
   using Complex = std::complex<double>;
   const auto corner_angle = [&](int q, int k) {
