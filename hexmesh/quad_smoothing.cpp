@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <complex>
+#include <limits>
 #include <string>
 #include <unordered_map>
 
@@ -33,11 +34,16 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, cons
 
 }  // namespace
 
-std::vector<char> near_creases(const HexMesh& mesh, const TriMesh& surface, const QuadSmoothingOptions& opt) {
-  const Eigen::MatrixX4i B = hex_boundary(mesh.H);
-  std::vector<char> near(mesh.V.rows(), 0);
-  const double reach = opt.crease_reach * mean_boundary_edge(mesh.V, B);
-  if (!(reach > 0)) return near;
+namespace {
+
+// Per vertex of the boundary quads B of `mesh`: its distance to the closest crease of `surface`,
+// in mean boundary edge lengths, when below `within` (in those units); infinity otherwise and for
+// the other vertices.
+std::vector<double> crease_distances(const HexMesh& mesh, const Eigen::MatrixX4i& B, const TriMesh& surface,
+                                     double crease_degrees, double within) {
+  std::vector<double> distance(mesh.V.rows(), std::numeric_limits<double>::infinity());
+  const double edge = mean_boundary_edge(mesh.V, B), reach = within * edge;
+  if (!(reach > 0)) return distance;
   // Crease edges: two triangles whose unit normals differ by more than the angle.
   Eigen::MatrixX3d N(surface.F.rows(), 3);
   for (Eigen::Index f = 0; f < surface.F.rows(); ++f) {
@@ -46,7 +52,7 @@ std::vector<char> near_creases(const HexMesh& mesh, const TriMesh& surface, cons
     N.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
   }
   std::unordered_map<int64_t, int> first;  // edge (lower * #V + upper) -> a triangle using it
-  const double cos_crease = std::cos(opt.crease_degrees * 3.14159265358979323846 / 180);
+  const double cos_crease = std::cos(crease_degrees * 3.14159265358979323846 / 180);
   std::vector<std::pair<int, int>> creases;
   for (Eigen::Index f = 0; f < surface.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -55,7 +61,7 @@ std::vector<char> near_creases(const HexMesh& mesh, const TriMesh& surface, cons
       const auto [it, inserted] = first.emplace(static_cast<int64_t>(key.first) * surface.V.rows() + key.second, static_cast<int>(f));
       if (!inserted && N.row(it->second).dot(N.row(f)) < cos_crease) creases.emplace_back(key.first, key.second);
     }
-  if (creases.empty()) return near;
+  if (creases.empty()) return distance;
   // Hash grid of cell `reach`: each crease edge in every cell its box, grown by reach, meets.
   const auto cell_of = [&](const Eigen::Vector3d& p) {
     return Eigen::Vector3i((p / reach).array().floor().cast<int>());
@@ -71,21 +77,29 @@ std::vector<char> near_creases(const HexMesh& mesh, const TriMesh& surface, cons
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int z = lo[2]; z <= hi[2]; ++z) grid[key_of({x, y, z})].push_back(static_cast<int>(e));
   }
-  for (Eigen::Index q = 0; q < B.rows(); ++q)
-    for (int k = 0; k < 4; ++k) {
-      const int v = B(q, k);
-      if (near[v]) continue;
-      const Eigen::Vector3d p = mesh.V.row(v);
-      const auto it = grid.find(key_of(cell_of(p)));
-      if (it == grid.end()) continue;
-      for (int e : it->second)
-        if (segment_distance(p, surface.V.row(creases[e].first), surface.V.row(creases[e].second)) < reach) {
-          near[v] = 1;
-          break;
-        }
+  for (Eigen::Index i = 0; i < B.size(); ++i) {
+    const int v = B.data()[i];
+    const Eigen::Vector3d p = mesh.V.row(v);
+    const auto it = grid.find(key_of(cell_of(p)));
+    if (it == grid.end()) continue;
+    for (int e : it->second) {
+      const double d = segment_distance(p, surface.V.row(creases[e].first), surface.V.row(creases[e].second));
+      if (d < reach) distance[v] = std::min(distance[v], d / edge);
     }
+  }
+  return distance;
+}
+
+}  // namespace
+
+std::vector<char> near_creases(const HexMesh& mesh, const TriMesh& surface, const QuadSmoothingOptions& opt) {
+  const std::vector<double> d = crease_distances(mesh, hex_boundary(mesh.H), surface, opt.crease_degrees, opt.crease_reach);
+  std::vector<char> near(d.size(), 0);
+  for (size_t v = 0; v < d.size(); ++v) near[v] = d[v] < opt.crease_reach;
   return near;
 }
+
+
 
 QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
                                     const QuadSmoothingOptions& opt) {
@@ -95,11 +109,14 @@ QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>
   std::vector<std::vector<std::pair<int, int>>> corners(mesh.V.rows());  // (quad, corner index) per vertex
   for (Eigen::Index q = 0; q < B.rows(); ++q)
     for (int k = 0; k < 4; ++k) corners[B(q, k)].emplace_back(static_cast<int>(q), k);
-  const std::vector<char> near = near_creases(mesh, surface, opt);
+  // One pass over the creases for both reaches: held within crease_reach, short leash within
+  // crease_leash_reach.
+  const std::vector<double> crease =
+      crease_distances(mesh, B, surface, opt.crease_degrees, std::max(opt.crease_reach, opt.crease_leash_reach));
   std::vector<int> moving;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
     if (roles[v] == VertexRole::OnSurface && !corners[v].empty()) {
-      if (near[v])
+      if (crease[v] < opt.crease_reach)
         ++out.held;
       else
         moving.push_back(static_cast<int>(v));
@@ -107,14 +124,11 @@ QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>
   if (moving.empty() || opt.iterations <= 0) return out;
   const BoundaryProjector projector(surface, mesh);
   const Eigen::MatrixX3d start = mesh.V;
-  QuadSmoothingOptions wide = opt;
-  wide.crease_reach = opt.crease_leash_reach;
-  const std::vector<char> close = near_creases(mesh, surface, wide);
   std::vector<double> reach(mesh.V.rows(), 0.0);
   for (int v : moving) {
     for (const auto& [q, k] : corners[v])
       reach[v] += (start.row(B(q, (k + 1) % 4)) - start.row(v)).norm() + (start.row(B(q, (k + 3) % 4)) - start.row(v)).norm();
-    reach[v] *= (close[v] ? opt.crease_leash : opt.leash) / static_cast<double>(2 * corners[v].size());
+    reach[v] *= (crease[v] < opt.crease_leash_reach ? opt.crease_leash : opt.leash) / static_cast<double>(2 * corners[v].size());
   }
   // The shape each quad should have: a square, or where one corner is on a vertex of n != 4
   // quads (a polycube corner), the rhombus whose angle there is 360 / n degrees: 120 where three
@@ -140,7 +154,7 @@ QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>
         for (const auto& [quad, corner] : star) sum += corner_angle(quad, corner);
         // A corner of the surface itself (a cone: its angles add up to clearly less than a
         // full turn, as at the corner of a box) keeps its angles; elsewhere a full turn.
-        if (!near[B(q, k)] || sum > kConeTurn) sum = 2 * 3.14159265358979323846;
+        if (!(crease[B(q, k)] < opt.crease_reach) || sum > kConeTurn) sum = 2 * 3.14159265358979323846;
         at = k;
         angle = sum / static_cast<double>(star.size());
         break;
