@@ -24,6 +24,11 @@ void write_keep(const std::string& dir, const HexPipelineResult& r) {
   write_volume_mesh(dir + "/grid.vtu", grid);
 }
 
+nlohmann::json quad_untangling_json(const QuadUntangling& u) {
+  return {{"folded_corners_before", u.folded_before}, {"folded_corners_after", u.folded_after}, {"moved", u.moved},
+          {"uncovered_surface_vertices", u.uncovered}, {"held_for_coverage", u.held}};
+}
+
 }  // namespace
 
 Command add_hex(CLI::App& app, const GlobalOptions& g) {
@@ -111,6 +116,10 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                     {"uncovered_surface_vertices", r.quad_smoothing.uncovered},
                     {"put_back_for_coverage", r.quad_smoothing.put_back},
                     {"put_back_near_inverted", r.put_back_near_inverted}}},
+                  {"quad_untangling",
+                   {{"map", quad_untangling_json(r.map_quad_untangling)},
+                    {"smoothed", quad_untangling_json(r.smoothed_quad_untangling)},
+                    {"folded_corners_at_end", r.folded_quad_corners}}},
                   {"smoothing_moves", r.smoothing_moves},
                   {"released_surface_vertices", r.released_vertices},
                   {"sliding", {{"rounds", opt.sliding.rounds}, {"reverted_vertices", r.sliding.reverted}, {"undone", r.sliding.undone}}}}},
@@ -123,6 +132,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"hex_extraction", r.seconds_quantize + r.seconds_extract},
                   {"hex_optimization", r.seconds_optimize},
                   {"hex_quad_smoothing", r.seconds_quad_smoothing},
+                  {"hex_quad_untangling", r.seconds_quad_untangling},
                   {"hex_untangling", r.seconds_untangle_hexes},
                   {"hex_sliding", r.seconds_sliding},
                   {"total", progress.total_seconds()}}},

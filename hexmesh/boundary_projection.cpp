@@ -123,8 +123,9 @@ BoundaryProjector::BoundaryProjector(const TriMesh& surface, const HexMesh& mesh
 
 BoundaryProjector::~BoundaryProjector() = default;
 
-void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from) const {
-  if (mesh.V.rows() != impl_->vertex_count || from.rows() != mesh.V.rows())
+void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from,
+                                     const Eigen::MatrixX3d* side) const {
+  if (mesh.V.rows() != impl_->vertex_count || from.rows() != mesh.V.rows() || (side && side->rows() != mesh.V.rows()))
     throw InvalidInput("project_back: " + std::to_string(mesh.V.rows()) + " vertices and " +
                        std::to_string(from.rows()) + " positions for a projector built for " +
                        std::to_string(impl_->vertex_count));
@@ -136,7 +137,7 @@ void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vert
     const Eigen::Vector3d x0 = from.row(v).transpose(), p = moved.row(v).transpose();
     const int f0 = impl_->projector.closest_face(x0);
     const double reach = 2 * (p - x0).norm() + star.mean_edge(from, v);
-    mesh.V.row(v) = impl_->local.project(p, f0, x0, reach, star.side(from, v)).first.transpose();
+    mesh.V.row(v) = impl_->local.project(p, f0, x0, reach, star.side(side ? *side : from, v)).first.transpose();
   }
 }
 

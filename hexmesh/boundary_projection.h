@@ -23,7 +23,10 @@ class BoundaryProjector {
   /// @param from  #mesh.V positions, on the surface for the given vertices
   /// @throws InvalidInput if the sizes are not the ones given at construction or a vertex is not
   ///         on the boundary
-  void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from) const;
+  /// @param side  positions whose boundary quads give the side instead of those of `from` (where
+  ///        the quads at `from` are folded, their side is the wrong one)
+  void project_back(HexMesh& mesh, const std::vector<int>& vertices, const Eigen::MatrixX3d& from,
+                    const Eigen::MatrixX3d* side = nullptr) const;
   /// The unit normal of the surface triangle closest to p (zero for a degenerate triangle).
   Eigen::Vector3d normal_at(const Eigen::Vector3d& p) const;
 

@@ -89,6 +89,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       if (on_grid_boundary[v]) roles[v] = feature[v] ? VertexRole::Fixed : VertexRole::OnSurface;
   }
   const Eigen::MatrixX3d unsmoothed = r.hexes.hex.V;
+  Eigen::MatrixX3d put_back_to = unsmoothed;  // the boundary that put_back_near_inverted() restores
   if (opt.quad_smoothing.iterations > 0) {
     // A polycube edge or corner on a smooth part of the surface is no feature of the solid: its
     // vertices move like the others (on spot the quads along polycube edges, 22 degrees from
@@ -97,7 +98,20 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     const std::vector<char> near = near_creases(r.hexes.hex, surface, opt.quad_smoothing);
     for (size_t v = 0; v < roles.size(); ++v)
       if (roles[v] == VertexRole::Fixed && !near[v]) roles[v] = VertexRole::OnSurface;
+    // Quad corners folded on the surface leave their padding hexes inverted whatever the interior
+    // does: they are unfolded on the map's boundary (which the put-back below restores) and again
+    // after the smoothing. At 10,000 cells, min / mean scaled Jacobian / inverted hexes /
+    // Hausdorff, without -> with: bunny -0.418 / 0.817 / 5 / 0.078 -> -0.111 / 0.827 / 3 / 0.078,
+    // goathead -0.070 / 0.814 / 1 -> 0.002 / 0.830 / 0, spot 0.161 / 0.918 -> 0.306 / 0.918,
+    // fandisk 2 -> 3 inverted, Hausdorff 0.092 -> 0.051.
+    const auto t_unfold = std::chrono::steady_clock::now();
+    r.map_quad_untangling = untangle_boundary_quads(r.hexes.hex, roles, surface, opt.quad_untangling);
+    r.seconds_quad_untangling = seconds_since(t_unfold);
+    put_back_to = r.hexes.hex.V;
     r.quad_smoothing = smooth_boundary_quads(r.hexes.hex, roles, surface, opt.quad_smoothing);
+    const auto t_unfold_again = std::chrono::steady_clock::now();
+    r.smoothed_quad_untangling = untangle_boundary_quads(r.hexes.hex, roles, surface, opt.quad_untangling);
+    r.seconds_quad_untangling += seconds_since(t_unfold_again);
     // The padding hexes keep their shape: each inner vertex moves with its outer copy (measured
     // with square targets and leash 1: goathead's untangling then started from 568 inverted
     // corners, not 3,373, and the run took 32 s, not 44; fandisk ended with 0 inverted hexes, not 9).
@@ -111,7 +125,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
           r.hexes.hex.V.row(inner) += r.hexes.hex.V.row(outer) - unsmoothed.row(outer);
         }
     }
-    r.seconds_quad_smoothing = seconds_since(t_quads);
+    r.seconds_quad_smoothing = seconds_since(t_quads) - r.seconds_quad_untangling;
   }
   t_untangle = std::chrono::steady_clock::now();
   UntangleOptions hex_untangle = opt.volume.untangle;
@@ -128,7 +142,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   UntangleOptions follow = hex_untangle;
   follow.max_outer = std::min(follow.max_outer, 2);
   for (int pass = 0; pass < opt.put_back_passes && opt.quad_smoothing.iterations > 0; ++pass) {
-    const int back = put_back_near_inverted(r.hexes.hex, unsmoothed, opt.put_back_rings);
+    const int back = put_back_near_inverted(r.hexes.hex, put_back_to, opt.put_back_rings);
     if (back == 0) break;
     r.put_back_near_inverted += back;
     r.untangling.inverted_after = untangle_hexes(r.hexes.hex, roles, follow).inverted_after;
@@ -153,6 +167,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     r.seconds_sliding = seconds_since(t_slide);
   }
   r.seconds_optimize = seconds_since(t);
+  r.folded_quad_corners = folded_quad_corners(r.hexes.hex, surface);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);
   const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);

@@ -4,6 +4,7 @@
 #include "hexmesh/hex_optimization.h"
 #include "hexmesh/hex_quality.h"
 #include "hexmesh/quad_smoothing.h"
+#include "hexmesh/quad_untangling.h"
 #include "surface/polycube_map.h"
 #include "volume/volume_map.h"
 
@@ -36,6 +37,9 @@ struct HexPipelineOptions {
   /// 0.010 / 0.812 / 0, fandisk 4 -> 2 and bunny 15 -> 5 inverted; horse's Hausdorff distance
   /// 0.090 -> 0.104 of the diagonal, the others' within 0.001.
   QuadSmoothingOptions quad_smoothing;
+  /// Boundary quad corners folded on the surface unfolded, on the map's boundary and again after the
+  /// quad smoothing (rounds 0: not).
+  QuadUntanglingOptions quad_untangling;
   int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
   int put_back_passes = 3;  ///< each followed by untangle_hexes()
   int smoothing_sweeps = 30;
@@ -52,8 +56,12 @@ struct HexPipelineResult {
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)
   double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
   QuadSmoothing quad_smoothing;   ///< of the boundary quads, before untangling
+  QuadUntangling map_quad_untangling;       ///< of the map's boundary quads, before the smoothing
+  QuadUntangling smoothed_quad_untangling;  ///< after the smoothing
+  int folded_quad_corners = 0;    ///< of the final mesh's boundary quads (folded_quad_corners())
   int put_back_near_inverted = 0; ///< smoothed boundary vertices put back around inverted hexes
   double seconds_quad_smoothing = 0;
+  double seconds_quad_untangling = 0;  ///< both untangle_boundary_quads()
   HexUntangling untangling;       ///< of the padded hexes' interior, before smoothing
   HexUntangling sliding;          ///< of slide_hexes(), after the untangling
   double seconds_untangle_hexes = 0;  ///< untangle_hexes() of the padded mesh

@@ -38,7 +38,8 @@ void summary(const std::string& name, const TriMesh& s, const HexPipelineResult&
             << ", inverted " << r.quality.inverted << ", hausdorff " << r.hausdorff_relative << ", volume ratio "
             << hex_volume(r.hexes.hex) / signed_volume(s) << ", tets " << r.volume.tets.T.rows() << " (inverted "
             << r.volume.inverted_before << " -> " << r.volume.inverted_after << ", after quantization "
-            << r.inverted_after_quantization << ")\n";
+            << r.inverted_after_quantization << "), folded quad corners " << r.map_quad_untangling.folded_before
+            << " on the map's boundary, " << r.folded_quad_corners << " at the end\n";
 }
 
 // The hex mesh fits the surface: its boundary vertices on it, its boundary near all of it, its
@@ -72,8 +73,8 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 2000);
   EXPECT_EQ(r.quality.inverted, 0) << "padding and guarded smoothing leave no inverted hex";
-  EXPECT_GT(r.quality.min, 0.2);   // measured 0.341 (0.122 with square quads at the polycube corners)
-  EXPECT_GT(r.quality.mean, 0.9);   // measured 0.948 (0.917 before the boundary quads were smoothed)
+  EXPECT_GT(r.quality.min, 0.2);   // measured 0.479 (0.341 before the boundary quads were unfolded)
+  EXPECT_GT(r.quality.mean, 0.9);   // measured 0.949 (0.917 before the boundary quads were smoothed)
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
 
@@ -85,7 +86,12 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_GT(r.quality.mean, fixed.quality.mean + 0.02);
   EXPECT_LE(r.quality.inverted, fixed.quality.inverted);
   EXPECT_GE(r.quality.min, std::min(fixed.quality.min, opt.sliding.floor));
-  EXPECT_LE(r.hausdorff_relative, 0.005);  // the bar (measured 0.0019; 0.0015 without sliding)
+  EXPECT_LE(r.hausdorff_relative, 0.005);  // the bar (measured 0.0018; 0.0016 without sliding)
+
+  // The map's boundary has quad corners folded on the surface; the final boundary none.
+  EXPECT_GT(r.map_quad_untangling.folded_before, 0);  // measured 5
+  EXPECT_EQ(r.map_quad_untangling.folded_after, 0);
+  EXPECT_EQ(r.folded_quad_corners, 0);
 }
 
 }  // namespace
@@ -105,8 +111,8 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 3000);
   EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.min, 0.2);   // measured 0.325
-  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.880
+  EXPECT_GT(r.quality.min, 0.2);   // measured 0.610
+  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.934
   expect_fits_the_surface(s, r);
 }
 
