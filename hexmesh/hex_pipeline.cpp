@@ -100,10 +100,13 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       if (roles[v] == VertexRole::Fixed && !near[v]) roles[v] = VertexRole::OnSurface;
     // Quad corners folded on the surface leave their padding hexes inverted whatever the interior
     // does: they are unfolded on the map's boundary (which the put-back below restores) and again
-    // after the smoothing. At 10,000 cells, min / mean scaled Jacobian / inverted hexes /
-    // Hausdorff, without -> with: bunny -0.418 / 0.817 / 5 / 0.078 -> -0.111 / 0.827 / 3 / 0.078,
-    // goathead -0.070 / 0.814 / 1 -> 0.002 / 0.830 / 0, spot 0.161 / 0.918 -> 0.306 / 0.918,
-    // fandisk 2 -> 3 inverted, Hausdorff 0.092 -> 0.051.
+    // after the smoothing. At 10,000 cells (bench/hex.md), min / mean scaled Jacobian / inverted
+    // hexes, without -> with: bunny -0.418 / 0.817 / 5 -> -0.206 / 0.831 / 3 (another run with
+    // the same code: -0.111 / 0.827 / 3; the time budgets make runs differ), goathead -0.070 /
+    // 0.814 / 1 -> 0.002 / 0.830 / 0, spot 0.161 / 0.918 -> 0.306 / 0.918, fandisk 2 -> 3
+    // inverted but Hausdorff 0.092 -> 0.051 of the diagonal, kitten 0.022 -> 0.017. Without the
+    // coverage rule bunny lost an ear (Hausdorff 0.078 -> 0.18). The bracket's minimum fell
+    // 0.281 -> 0.126 (one padding hex; the next is 0.280), its mean stayed 0.976.
     const auto t_unfold = std::chrono::steady_clock::now();
     r.map_quad_untangling = untangle_boundary_quads(r.hexes.hex, roles, surface, opt.quad_untangling);
     r.seconds_quad_untangling = seconds_since(t_unfold);
