@@ -38,7 +38,7 @@ struct HexPipelineOptions {
   /// 0.090 -> 0.104 of the diagonal, the others' within 0.001.
   QuadSmoothingOptions quad_smoothing;
   /// Boundary quad corners folded on the surface unfolded, on the map's boundary and again after the
-  /// quad smoothing (rounds 0: not).
+  /// quad smoothing (rounds 0: not; nor when the quad smoothing is off).
   QuadUntanglingOptions quad_untangling;
   int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
   int put_back_passes = 3;  ///< each followed by untangle_hexes()

@@ -18,13 +18,6 @@
 namespace polyhex {
 namespace {
 
-double mean_boundary_edge(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& B) {
-  double sum = 0;
-  for (Eigen::Index q = 0; q < B.rows(); ++q)
-    for (int k = 0; k < 4; ++k) sum += (V.row(B(q, (k + 1) % 4)) - V.row(B(q, k))).norm();
-  return B.rows() > 0 ? sum / static_cast<double>(4 * B.rows()) : 0.0;
-}
-
 double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
@@ -34,6 +27,27 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, cons
 
 }  // namespace
 
+double mean_quad_edge(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& B) {
+  double sum = 0;
+  for (Eigen::Index q = 0; q < B.rows(); ++q)
+    for (int k = 0; k < 4; ++k) sum += (V.row(B(q, (k + 1) % 4)) - V.row(B(q, k))).norm();
+  return B.rows() > 0 ? sum / static_cast<double>(4 * B.rows()) : 0.0;
+}
+
+Uncovering uncovering(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& B, const TriMesh& surface,
+                      const Eigen::VectorXd& covered, double slack, double edge, const std::vector<int>& candidates) {
+  Uncovering out;
+  out.near.assign(static_cast<size_t>(V.rows()), 0);
+  const Eigen::VectorXd now = distances_to_surface(surface.V, quad_triangles(V, B));
+  for (Eigen::Index i = 0; i < surface.V.rows(); ++i) {
+    if (now[i] <= covered[i] + slack) continue;
+    ++out.uncovered;
+    for (int v : candidates)
+      if ((V.row(v) - surface.V.row(i)).norm() < now[i] + edge) out.near[v] = 1;
+  }
+  return out;
+}
+
 namespace {
 
 // Per vertex of the boundary quads B of `mesh`: its distance to the closest crease of `surface`,
@@ -42,7 +56,7 @@ namespace {
 std::vector<double> crease_distances(const HexMesh& mesh, const Eigen::MatrixX4i& B, const TriMesh& surface,
                                      double crease_degrees, double within) {
   std::vector<double> distance(mesh.V.rows(), std::numeric_limits<double>::infinity());
-  const double edge = mean_boundary_edge(mesh.V, B), reach = within * edge;
+  const double edge = mean_quad_edge(mesh.V, B), reach = within * edge;
   if (!(reach > 0)) return distance;
   // Crease edges: two triangles whose unit normals differ by more than the angle.
   Eigen::MatrixX3d N(surface.F.rows(), 3);
@@ -210,23 +224,15 @@ QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>
   };
   for (int i = 0; i < opt.iterations; ++i) sweep();
   if (opt.cover > 0) {
-    const double edge = mean_boundary_edge(start, B);
+    const double edge = mean_quad_edge(start, B);
     const Eigen::VectorXd before = distances_to_surface(surface.V, quad_triangles(start, B));
     for (int round = 0; round < opt.cover_rounds; ++round) {
-      const Eigen::VectorXd after = distances_to_surface(surface.V, quad_triangles(mesh.V, B));
-      std::vector<char> back(mesh.V.rows(), 0);
-      int uncovered = 0;
-      for (Eigen::Index i = 0; i < surface.V.rows(); ++i) {
-        if (after[i] <= before[i] + opt.cover * edge) continue;
-        ++uncovered;
-        for (int v : moving)
-          if ((mesh.V.row(v) - surface.V.row(i)).norm() < after[i] + edge) back[v] = 1;
-      }
-      out.uncovered += uncovered;
-      if (uncovered == 0) break;
+      const Uncovering u = uncovering(mesh.V, B, surface, before, opt.cover * edge, edge, moving);
+      out.uncovered += u.uncovered;
+      if (u.uncovered == 0) break;
       std::vector<int> kept;
       for (int v : moving)
-        if (back[v]) {
+        if (u.near[v]) {
           mesh.V.row(v) = start.row(v);
           ++out.put_back;
         } else {

@@ -56,6 +56,19 @@ struct QuadSmoothing {
 QuadSmoothing smooth_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
                                     const QuadSmoothingOptions& opt = {});
 
+/// Mean edge length of the quads B at positions V (0 without quads).
+double mean_quad_edge(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& B);
+
+/// The coverage rule of smooth_boundary_quads() and untangle_boundary_quads(): the vertices of
+/// `surface` farther from the quads B at V than `covered` (their distances at the start) by more
+/// than `slack`, and which of `candidates` lie within that distance plus `edge` of one of them.
+struct Uncovering {
+  int uncovered = 0;       ///< surface vertices
+  std::vector<char> near;  ///< #V flags: candidates near an uncovered surface vertex
+};
+Uncovering uncovering(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& B, const TriMesh& surface,
+                      const Eigen::VectorXd& covered, double slack, double edge, const std::vector<int>& candidates);
+
 /// Puts back at `start` the boundary vertices that moved from it within `rings` rings of hexes
 /// around the hexes whose scaled Jacobian is <= 0: where the smoothed boundary leaves hexes that
 /// untangle_hexes() cannot unfold, the boundary the map gave is the better start.

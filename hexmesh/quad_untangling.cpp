@@ -10,6 +10,7 @@
 #include "core/exact_geometry.h"
 #include "core/progress.h"
 #include "hexmesh/hex_extraction.h"
+#include "hexmesh/quad_smoothing.h"
 #include "volume/lbfgs.h"
 
 namespace polyhex {
@@ -62,12 +63,6 @@ std::vector<int> all_quads(const Eigen::MatrixX4i& B) {
 }
 
 
-// chi(D, eps) of Garanzha et al. 2021, without cancellation for D < 0.
-double chi(double D, double eps) {
-  const double s = std::sqrt(eps * eps + D * D);
-  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
-}
-
 // The quad corners of a region as a 2D map problem: corner c is vertex a[c] with quad neighbours
 // b[c] and d[c], its area measured across the fixed unit normal n[c], against a square corner of
 // edge length[c].
@@ -92,7 +87,7 @@ double corner_energy(const Corners2D& p, const Eigen::MatrixX3d& X, double eps, 
     const double D = p.n[c].dot(u.cross(w)) / L2, tr = (u.squaredNorm() + w.squaredNorm()) / L2;
     lowest = std::min(lowest, D);
     bad += D <= 0;
-    const double ch = chi(D, eps), dch = ch / std::sqrt(eps * eps + D * D);
+    const double ch = untangle_chi(D, eps), dch = ch / std::sqrt(eps * eps + D * D);
     const double g = (D * D + 1) / ch;
     E += L2 * (tr + lambda * (D * D + 1)) / ch;
     if (!G) continue;
@@ -126,19 +121,13 @@ Eigen::MatrixX3d untangle_corners_2d(const Corners2D& p, const Eigen::MatrixX3d&
   double min_det = 0;
   int fewest = 0;
   corner_energy(p, X, 1, opt.lambda, nullptr, &min_det, &fewest);
-  // eps: a fifth of the |D| that 10% of the folded corners fall below (as untangle()).
   std::vector<double> negative;
   for (size_t c = 0; c < p.abd.size(); ++c) {
     const auto [a, b, d] = p.abd[c];
     const double D = p.n[c].dot((X.row(b) - X.row(a)).cross(X.row(d) - X.row(a)).transpose()) / (p.length[c] * p.length[c]);
     if (D <= 0) negative.push_back(D);
   }
-  double eps = 1e-6;
-  if (!negative.empty()) {
-    const auto q = negative.begin() + static_cast<std::ptrdiff_t>(negative.size() / 10);
-    std::nth_element(negative.begin(), q, negative.end());
-    eps = std::max(eps, 0.2 * std::abs(*q));
-  }
+  double eps = untangle_initial_eps(negative);
   LbfgsOptions lbfgs;
   lbfgs.max_iterations = opt.max_inner;
   lbfgs.memory = opt.lbfgs_memory;
@@ -170,9 +159,7 @@ Eigen::MatrixX3d untangle_corners_2d(const Corners2D& p, const Eigen::MatrixX3d&
     } else if (++stalled >= opt.max_stalled_outer) {
       break;
     }
-    const double sigma = std::max(1 - E / E_prev, opt.min_sigma);
-    const double mu = (1 - sigma) * chi(min_det, eps);
-    eps = min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
+    eps = untangle_next_eps(E, E_prev, min_det, eps, opt.min_sigma);
   }
   return best;
 }
@@ -284,23 +271,18 @@ QuadUntangling untangle_boundary_quads(HexMesh& mesh, const std::vector<VertexRo
   // were, by more than opt.cover mean edges, the moved vertices near it stay where they were and
   // the unfolding starts again.
   const Eigen::VectorXd covered = distances_to_surface(surface.V, quad_triangles(start, B));
-  double edge = 0;
-  for (Eigen::Index i = 0; i < B.rows(); ++i)
-    for (int k = 0; k < 4; ++k) edge += (start.row(B(i, (k + 1) % 4)) - start.row(B(i, k))).norm() / static_cast<double>(4 * B.rows());
+  const double edge = mean_quad_edge(start, B);
   for (int attempt = 0;; ++attempt) {
     unfold();
     if (!(opt.cover > 0) || attempt == opt.cover_rounds) break;
-    const Eigen::VectorXd now = distances_to_surface(surface.V, quad_triangles(mesh.V, B));
     std::vector<int> moved;
     for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
       if (mesh.V.row(v) != start.row(v)) moved.push_back(static_cast<int>(v));
+    const Uncovering u = uncovering(mesh.V, B, surface, covered, opt.cover * edge, edge, moved);
+    out.uncovered += u.uncovered;
     bool more = false;
-    for (Eigen::Index i = 0; i < surface.V.rows(); ++i) {
-      if (now[i] <= covered[i] + opt.cover * edge) continue;
-      ++out.uncovered;
-      for (int v : moved)
-        if (!held[v] && (mesh.V.row(v) - surface.V.row(i)).norm() < now[i] + edge) held[v] = 1, more = true;
-    }
+    for (int v : moved)
+      if (u.near[v] && !held[v]) held[v] = 1, more = true;
     if (!more) break;
     mesh.V = start;
     normal = start_normal;

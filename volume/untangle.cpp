@@ -18,14 +18,37 @@
 #include "tet_laplacian.h"
 
 namespace polyhex {
-namespace {
 
-// chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2, written without cancellation for D < 0, where it is
-// tiny and positive: it is what keeps the energy finite (and huge) on inverted tets.
-double chi(double D, double eps) {
+// Written without cancellation for D < 0, where it is tiny and positive: it is what keeps the
+// energy finite (and huge) on inverted tets.
+double untangle_chi(double D, double eps) {
   const double s = std::sqrt(eps * eps + D * D);
   return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
 }
+
+double untangle_initial_eps(std::vector<double>& nonpositive) {
+  // A fifth of the det J that 10% of the inverted tets fall below: the barrier is sharp for most
+  // of them from the start, and a few wildly inverted ones (slivers under a stretched boundary,
+  // det J -10^4 on the bunny) do not blunt it for all.
+  double eps = 1e-6;
+  if (!nonpositive.empty()) {
+    const auto q = nonpositive.begin() + static_cast<std::ptrdiff_t>(nonpositive.size() / 10);
+    std::nth_element(nonpositive.begin(), q, nonpositive.end());
+    eps = std::max(eps, 0.2 * std::abs(*q));
+  }
+  return eps;
+}
+
+double untangle_next_eps(double E, double E_prev, double min_det, double eps, double min_sigma) {
+  // Paper, section 4: aim chi(min det, eps_next) at (1 - sigma) chi(min det, eps), sigma measuring
+  // how much this iteration still gained (at least min_sigma); once every det exceeds that target
+  // eps can vanish.
+  const double sigma = std::max(1 - E / E_prev, min_sigma);
+  const double mu = (1 - sigma) * untangle_chi(min_det, eps);
+  return min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
+}
+
+namespace {
 
 // Per tet: inverse of the reference edge matrix (columns: edges from vertex 0) and weight.
 struct Reference {
@@ -108,7 +131,7 @@ void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const RowsX3d& 
     const double D = J.row(0).dot(C.row(0));
     out.dmin = std::min(out.dmin, D);
     out.nonpositive += D <= 0;
-    const double c = chi(D, eps);
+    const double c = untangle_chi(D, eps);
     const double dc = c / std::sqrt(eps * eps + D * D);  // d chi / d D
     const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
     const double tr = J.squaredNorm();
@@ -207,20 +230,12 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
 
   double eps = opt.initial_eps;
   if (!(opt.initial_eps > 0)) {
-    // A fifth of the det J that 10% of the inverted tets fall below: the barrier is sharp for most
-    // of them from the start, and a few wildly inverted ones (slivers under a stretched boundary,
-    // det J -10^4 on the bunny) do not blunt it for all.
     std::vector<double> negative;
     for (Eigen::Index t = 0; t < T.rows(); ++t) {
       const double D = (edge_matrix(X, T, t) * ref.Rinv[static_cast<size_t>(t)]).determinant();
       if (D <= 0) negative.push_back(D);
     }
-    eps = 1e-6;
-    if (!negative.empty()) {
-      const auto q = negative.begin() + static_cast<std::ptrdiff_t>(negative.size() / 10);
-      std::nth_element(negative.begin(), q, negative.end());
-      eps = std::max(eps, 0.2 * std::abs(*q));
-    }
+    eps = untangle_initial_eps(negative);
   }
   LbfgsOptions lbfgs;
   lbfgs.max_iterations = opt.max_inner;
@@ -267,12 +282,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
       } else if (inverted > 0 && ++stalled >= opt.max_stalled_outer) {
         break;  // the same tets stay inverted: a configuration the fixed vertices lock
       }
-      // Paper, section 4: aim chi(min det, eps_next) at (1 - sigma) chi(min det, eps), sigma measuring
-      // how much this iteration still gained (at least opt.min_sigma); once every det exceeds that
-      // target eps can vanish.
-      const double sigma = std::max(1 - E / E_prev, opt.min_sigma);
-      const double mu = (1 - sigma) * chi(min_det, eps);
-      eps = min_det < mu ? 2 * std::sqrt(mu * (mu - min_det)) : 1e-10;
+      eps = untangle_next_eps(E, E_prev, min_det, eps, opt.min_sigma);
     }
   }
   if (last_inverted > fewest_inverted) X = best;

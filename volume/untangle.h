@@ -42,6 +42,16 @@ struct UntangleOptions {
   double max_seconds = 60;      ///< stop after the outer iteration that passes this (no hang on big meshes)
 };
 
+/// The pieces of the method that other foldover-free energies share (hexmesh/quad_untangling's 2D
+/// one): chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2;
+double untangle_chi(double D, double eps);
+/// the first eps from the non-positive det J (reordered): a fifth of |det J| at their 10% quantile,
+/// at least 1e-6;
+double untangle_initial_eps(std::vector<double>& nonpositive);
+/// the eps after an outer iteration that took the energy from E_prev to E, min_det its least det J
+/// (the paper's update, sigma at least min_sigma).
+double untangle_next_eps(double E, double E_prev, double min_det, double eps, double min_sigma);
+
 struct UntangleResult {
   Eigen::MatrixX3d image;    ///< #V x 3; rows of fixed vertices copied bit for bit from the input
   int inverted_before = 0;   ///< tets of the input image with signed volume <= 0 (count_inverted)
