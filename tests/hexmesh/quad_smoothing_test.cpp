@@ -8,13 +8,13 @@
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_quality.h"
 #include "support/test_support.h"
+#include "top_face_grid.h"
 
 namespace polyhex {
 namespace {
 
-constexpr int kN = 6;  // test::hex_grid(kN): the box [0, kN]^3
-
-int vertex(int i, int j, int k) { return i + (kN + 1) * (j + (kN + 1) * k); }
+constexpr int kN = test::kTopN;  // test::hex_grid(kN): the box [0, kN]^3
+int vertex(int i, int j, int k) { return test::top_grid_vertex(i, j, k); }
 
 // Largest deviation from 90 degrees of a corner angle, over the quads of the top face (z = kN).
 double top_face_skew_degrees(const HexMesh& mesh) {
@@ -39,16 +39,10 @@ struct ShearedTop {
   HexMesh mesh = test::hex_grid(kN);
   std::vector<VertexRole> roles;
   ShearedTop() {
-    roles.assign(mesh.V.rows(), VertexRole::Free);
-    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
-      for (int a = 0; a < 3; ++a)
-        if (mesh.V(v, a) == 0 || mesh.V(v, a) == kN) roles[v] = VertexRole::Fixed;
+    roles = test::top_face_roles(mesh);
     for (int j = 1; j < kN; ++j)
-      for (int i = 1; i < kN; ++i) {
-        const int v = vertex(i, j, kN);
-        mesh.V(v, 0) += 0.3 * (j - kN / 2.0) * std::sin(3.14159265358979323846 * i / kN);
-        roles[v] = VertexRole::OnSurface;
-      }
+      for (int i = 1; i < kN; ++i)
+        mesh.V(vertex(i, j, kN), 0) += 0.3 * (j - kN / 2.0) * std::sin(3.14159265358979323846 * i / kN);
   }
 };
 
@@ -66,16 +60,9 @@ TEST(QuadSmoothing, ShearedFaceBecomesSquareAndStaysOnIt) {
   EXPECT_EQ(r.held, 0);
   EXPECT_EQ(r.uncovered, 0);  // a plane: nothing to uncover
   EXPECT_LT(top_face_skew_degrees(s.mesh), 1.0) << "from " << before;
-  for (Eigen::Index v = 0; v < s.mesh.V.rows(); ++v) {
-    if (s.roles[v] != VertexRole::OnSurface) {
-      EXPECT_EQ(s.mesh.V.row(v), start.row(v)) << v;  // only the surface vertices move
-      continue;
-    }
-    EXPECT_NEAR(s.mesh.V(v, 2), kN, 1e-12) << v;  // on the face
-    EXPECT_GT(s.mesh.V(v, 0), 0);
-    EXPECT_LT(s.mesh.V(v, 0), kN);
+  test::expect_moved_on_top_face(s.mesh, s.roles, start);
+  for (Eigen::Index v = 0; v < s.mesh.V.rows(); ++v)
     EXPECT_LE((s.mesh.V.row(v) - start.row(v)).norm(), 2.0 + 1e-12) << v;  // leash: 2 unit edges
-  }
 }
 
 TEST(QuadSmoothing, LeashBoundsTheMove) {

@@ -5,13 +5,13 @@
 #include "core/error.h"
 #include "hexmesh/hex_extraction.h"
 #include "support/test_support.h"
+#include "top_face_grid.h"
 
 namespace polyhex {
 namespace {
 
-constexpr int kN = 6;  // test::hex_grid(kN): the box [0, kN]^3
-
-int vertex(int i, int j, int k) { return i + (kN + 1) * (j + (kN + 1) * k); }
+constexpr int kN = test::kTopN;
+using test::top_grid_vertex;
 
 // The grid with two inner vertices of its top face pushed across their neighbours inside the face
 // (their quads fold on the surface), the inner vertices of that face on the surface, the rest of
@@ -21,14 +21,9 @@ struct FoldedTop {
   std::vector<VertexRole> roles;
   TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(kN));
   FoldedTop() {
-    roles.assign(mesh.V.rows(), VertexRole::Free);
-    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
-      for (int a = 0; a < 3; ++a)
-        if (mesh.V(v, a) == 0 || mesh.V(v, a) == kN) roles[v] = VertexRole::Fixed;
-    for (int j = 1; j < kN; ++j)
-      for (int i = 1; i < kN; ++i) roles[vertex(i, j, kN)] = VertexRole::OnSurface;
-    mesh.V(vertex(2, 2, kN), 0) += 1.4;  // past (3, 2)
-    mesh.V(vertex(4, 3, kN), 1) -= 1.3;  // past (4, 2)
+    roles = test::top_face_roles(mesh);
+    mesh.V(top_grid_vertex(2, 2, kN), 0) += 1.4;  // past (3, 2)
+    mesh.V(top_grid_vertex(4, 3, kN), 1) -= 1.3;  // past (4, 2)
   }
 };
 
@@ -42,17 +37,7 @@ TEST(QuadUntangling, FoldedFaceUnfoldsOnTheSurface) {
   EXPECT_EQ(r.folded_after, 0);
   EXPECT_EQ(folded_quad_corners(s.mesh, s.box), 0);
   EXPECT_GT(r.moved, 0);
-  for (Eigen::Index v = 0; v < s.mesh.V.rows(); ++v) {
-    if (s.roles[v] != VertexRole::OnSurface) {
-      EXPECT_EQ(s.mesh.V.row(v), start.row(v)) << v;  // only the surface vertices move
-      continue;
-    }
-    EXPECT_NEAR(s.mesh.V(v, 2), kN, 1e-12) << v;  // on the face
-    EXPECT_GT(s.mesh.V(v, 0), 0);
-    EXPECT_LT(s.mesh.V(v, 0), kN);
-    EXPECT_GT(s.mesh.V(v, 1), 0);
-    EXPECT_LT(s.mesh.V(v, 1), kN);
-  }
+  test::expect_moved_on_top_face(s.mesh, s.roles, start);
   // Every top quad turns the right way round: positive area along the outward normal +z.
   const Eigen::MatrixX4i B = hex_boundary(s.mesh.H);
   for (Eigen::Index q = 0; q < B.rows(); ++q)
