@@ -31,6 +31,25 @@ TEST(ProjectBack, DoesNotJumpAcrossAThinPart) {
   EXPECT_LE((s.hex.V.row(top) - Eigen::RowVector3d(0.5, 0.5, 0.02)).norm(), 1e-12);
 }
 
+// Where the quads at `from` are folded their side is the wrong one: the side comes from the
+// positions given instead.
+TEST(ProjectBack, FoldedQuadsTakeTheirSideFromTheGivenPositions) {
+  Slab s;
+  const int top = Slab::vertex(1, 1, 2);
+  const Eigen::MatrixX3d unfolded = s.hex.V;
+  Eigen::MatrixX3d from = s.hex.V;
+  for (int j = 0; j < 3; ++j) from.row(Slab::vertex(0, j, 2)).swap(from.row(Slab::vertex(2, j, 2)));  // mirrored top face
+  s.hex.V = from;
+  s.hex.V.row(top) << 0.5, 0.5, -0.003;  // through the slab
+  const HexMesh moved = s.hex;
+  const BoundaryProjector projector(s.surface, s.hex);
+  projector.project_back(s.hex, {top}, from);
+  EXPECT_NEAR(s.hex.V(top, 2), 0.0, 1e-12) << "the folded quads face down: the bottom";
+  s.hex = moved;
+  projector.project_back(s.hex, {top}, from, &unfolded);
+  EXPECT_LE((s.hex.V.row(top) - Eigen::RowVector3d(0.5, 0.5, 0.02)).norm(), 1e-12);
+}
+
 TEST(ProjectBack, AShortMoveEndsAtTheClosestPoint) {
   Slab s;
   const int top = Slab::vertex(1, 1, 2), side = Slab::vertex(2, 1, 1);
@@ -51,6 +70,8 @@ TEST(ProjectBack, RejectsAnInteriorVertex) {
   const BoundaryProjector projector(s.surface, s.hex);
   EXPECT_THROW(projector.project_back(s.hex, {Slab::vertex(1, 1, 1)}, s.hex.V), InvalidInput);
   EXPECT_THROW(projector.project_back(s.hex, {0}, Eigen::MatrixX3d::Zero(3, 3)), InvalidInput);
+  const Eigen::MatrixX3d short_side = Eigen::MatrixX3d::Zero(3, 3);
+  EXPECT_THROW(projector.project_back(s.hex, {0}, s.hex.V, &short_side), InvalidInput);
   HexMesh other = test::hex_grid(1);
   EXPECT_THROW(projector.project_back(other, {0}, other.V), InvalidInput);
 }
