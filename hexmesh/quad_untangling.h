@@ -18,7 +18,10 @@ struct QuadUntanglingOptions {
   double leash = 2.0;
   /// Coverage: a vertex of the surface that ends farther from the boundary quads than it started,
   /// by more than this many mean boundary edge lengths, is uncovered; the moved vertices near it
-  /// stay and the unfolding starts again. <= 0: no such rule.
+  /// stay and the unfolding starts again. <= 0: no such rule (bunny then lost an ear: Hausdorff
+  /// 0.078 -> 0.18 of the diagonal). 0.5 was tried (bench/hex.sh, 10,000 cells): fandisk 3 -> 0
+  /// inverted hexes in two runs, but horse 0 -> 2, bunny 3 -> 7 (another run: 0), spot's minimum
+  /// 0.306 -> 0.252: not taken.
   double cover = 0.25;
   int cover_rounds = 3;  ///< restarts at most
   int rounds = 3;  ///< untangles in the tangent planes, each followed by putting the vertices back on the surface; 0: none
