@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
-#include "hexmesh/boundary_projection.h"
 #include "core/exact_geometry.h"
 #include "core/progress.h"
+#include "hexmesh/boundary_projection.h"
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/quad_smoothing.h"
 #include "volume/lbfgs.h"
@@ -61,7 +61,6 @@ std::vector<int> all_quads(const Eigen::MatrixX4i& B) {
   for (Eigen::Index i = 0; i < B.rows(); ++i) quads[static_cast<size_t>(i)] = static_cast<int>(i);
   return quads;
 }
-
 
 // The quad corners of a region as a 2D map problem: corner c is vertex a[c] with quad neighbours
 // b[c] and d[c], its area measured across the fixed unit normal n[c], against a square corner of

@@ -45,7 +45,8 @@ struct QuadUntangling {
 };
 
 /// The folded boundary quad corners of `mesh` (n . (u x w) <= 0, n the normal of the surface
-/// triangle closest to the corner).
+/// triangle closest to the point a tenth of the way from the corner to the quad's centre: at a
+/// crease the corner's own closest triangle can be on the other face).
 int folded_quad_corners(const HexMesh& mesh, const TriMesh& surface);
 
 /// Moves the OnSurface vertices of `mesh` near bad boundary quad corners (opt.below; regions of
