@@ -61,7 +61,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-padding", args->no_padding, "no padding layer along the boundary");
   sub->add_flag("--no-sliding", args->no_sliding, "boundary vertices stay where the map put them (no sliding on the surface)");
-  sub->add_option("--untangle-seconds", args->untangle_seconds, "time budget of the volume map's untangling; past it, exit 3")
+  sub->add_option("--untangle-seconds", args->untangle_seconds, "safety cap on each untangling (volume map and hexes); past it the iterate with the fewest inverted elements is kept, and the volume map exits 3 if too many stay inverted")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   return {sub, [args, &g] {
@@ -102,6 +102,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 {"volume_map",
                  {{"tets", r.volume.tets.T.rows()}, {"inverted_tets", r.volume.inverted_after},
                   {"inverted_before_untangling", r.volume.inverted_before},
+                  {"untangle_iterations", r.volume.untangle_iterations},
+                  {"untangle_inner_iterations", r.volume.untangle_inner_iterations},
                   {"inverted_after_quantization", r.inverted_after_quantization},
                   {"dropped_slivers", r.volume.dropped_slivers}, {"needle_edges", r.volume.needle_edges}}},
                 {"hex",

@@ -274,7 +274,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--report", args->report, "JSON report of the run");
   sub->add_option("--max-volume", args->max_volume,
                   "TetGen volume bound; default: the regular tet of three mean surface edge lengths");
-  sub->add_option("--untangle-seconds", args->untangle_seconds, "time budget of the untangling; past it, exit 3")
+  sub->add_option("--untangle-seconds", args->untangle_seconds, "safety cap on the untangling; past it, exit 3 if any tet stays inverted")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->footer(
@@ -352,7 +352,8 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
                   {"surfaces", surfaces_json},
                   {"volume_map",
                    {{"tets", vm.tets.T.rows()}, {"vertices", vm.tets.V.rows()}, {"inverted_tets", vm.inverted_after},
-                    {"inverted_before_untangling", vm.inverted_before}, {"split_edges", vm.split_edges},
+                    {"inverted_before_untangling", vm.inverted_before}, {"untangle_iterations", vm.untangle_iterations},
+                    {"untangle_inner_iterations", vm.untangle_inner_iterations}, {"split_edges", vm.split_edges},
                     {"split_faces", vm.split_faces}, {"split_tets", vm.split_tets}, {"dropped_slivers", vm.dropped_slivers},
                     {"needle_edges", vm.needle_edges}, {"regions", vm.region.maxCoeff() + 1},
                     {"map_over_factorization", vm.seconds_factorize > 0 ? map_seconds / vm.seconds_factorize : 0.0}}},

@@ -132,7 +132,6 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   }
   t_untangle = std::chrono::steady_clock::now();
   UntangleOptions hex_untangle = opt.volume.untangle;
-  hex_untangle.max_seconds = std::min(hex_untangle.max_seconds, opt.hex_untangle_seconds);
   // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
   // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
   // at 10,000 cells with sliding, the quality of the 9 meshes that mesh is the same within the

@@ -44,7 +44,6 @@ struct HexPipelineOptions {
   int put_back_passes = 3;  ///< each followed by untangle_hexes()
   int smoothing_sweeps = 30;
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
-  double hex_untangle_seconds = 20;  ///< time budget of untangle_hexes() (also capped by volume.untangle)
 };
 
 struct HexPipelineResult {

@@ -31,7 +31,7 @@ struct QuadUntanglingOptions {
     UntangleOptions u;
     u.max_outer = 30;
     u.max_stalled_outer = 3;
-    u.max_seconds = 10;
+    u.max_seconds = 60;  // as UntangleOptions: a safety cap, not a budget
     return u;
   }();
 };

@@ -39,7 +39,11 @@ struct UntangleOptions {
   /// Stop once this many outer iterations in a row did not lower the number of inverted tets
   /// below its fewest so far (tets that the fixed vertices lock stay inverted whatever eps does).
   int max_stalled_outer = 8;
-  double max_seconds = 60;      ///< stop after the outer iteration that passes this (no hang on big meshes)
+  /// Stop after the outer iteration that passes this: a safety cap against a hang on a huge mesh,
+  /// far beyond normal runs, so that the iteration counts above decide and runs repeat. (At 60 s
+  /// bunny's volume map at 10,000 cells, 12 outer iterations in 62 s here, stopped after 11 or 12
+  /// depending on the machine's load, and its hex mesh had 3 or 7 inverted hexes.)
+  double max_seconds = 600;
 };
 
 /// The pieces of the method that other foldover-free energies share (hexmesh/quad_untangling's 2D

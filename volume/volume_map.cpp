@@ -143,7 +143,12 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   // Untangling with the same factorization as its preconditioner: no second one.
   t0 = Clock::now();
   const int before = count_inverted(map.tets, map.image);
-  if (before > 0) map.image = untangle(map.tets, map.image, is_fixed, opt.untangle, map.harmonic->preconditioner()).image;
+  if (before > 0) {
+    const UntangleResult u = untangle(map.tets, map.image, is_fixed, opt.untangle, map.harmonic->preconditioner());
+    map.image = u.image;
+    map.untangle_iterations = u.iterations;
+    map.untangle_inner_iterations = u.inner_iterations;
+  }
   map.seconds_untangle = seconds_since(t0);
   map.inverted_before = before;
   map.inverted_after = before > 0 ? count_inverted(map.tets, map.image) : 0;

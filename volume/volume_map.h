@@ -30,6 +30,7 @@ struct VolumeMap {
   Eigen::MatrixX3d image;     ///< #tets.V images (boundary = the given boundary images)
   Eigen::VectorXi region;     ///< #tets.T region label (0 = outermost layer) — all 0 for one surface
   int inverted_before = 0, inverted_after = 0;  ///< image tets with volume <= 0 before/after untangling
+  int untangle_iterations = 0, untangle_inner_iterations = 0;  ///< UntangleResult::iterations, inner_iterations (0: none inverted)
   int split_edges = 0, split_faces = 0, split_tets = 0;  ///< presplit() counts
   int dropped_slivers = 0, needle_edges = 0;  ///< TetGen's output repaired (RegionTetMesh)
   /// The factorized Laplacian of `tets` with the boundary fixed: the untangling's preconditioner,

@@ -48,6 +48,7 @@ void expect_fits_the_surface(const TriMesh& s, const HexPipelineResult& r, doubl
   EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
   EXPECT_LT(r.hausdorff_relative, 0.01);
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, volume_tolerance);
+  EXPECT_EQ(r.volume.untangle_iterations > 0, r.volume.inverted_before > 0);
 }
 
 TEST(HexPipeline, BoxGivesAPerfectGrid) {

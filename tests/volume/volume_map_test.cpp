@@ -37,6 +37,9 @@ TEST(VolumeMap, BallOntoCubeHasNoInvertedTetAndExactBoundary) {
   EXPECT_EQ(count_inverted(m.tets, m.tets.V), 0);
   EXPECT_EQ(count_inverted(m.tets, m.image), 0);
   EXPECT_EQ(m.inverted_after, 0);
+  // The untangling runs (and reports its iterations) exactly when the harmonic map inverted tets.
+  EXPECT_EQ(m.untangle_iterations > 0, m.inverted_before > 0);
+  EXPECT_GE(m.untangle_inner_iterations, m.untangle_iterations);
   EXPECT_GT(m.tets.T.rows(), 2 * sphere.F.rows());
   expect_rows_identical(m.tets.V, sphere.V, 0);  // surface vertices first, unmoved
   expect_rows_identical(m.image, cube, 0);       // boundary images exact
@@ -60,6 +63,7 @@ TEST(VolumeMap, AffineBoundaryValuesGiveTheAffineMap) {
     EXPECT_LE((m.image - expected).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_EQ(m.inverted_before, 0);
     EXPECT_EQ(m.inverted_after, 0);
+    EXPECT_EQ(m.untangle_iterations, 0);
   }
 }
 
