@@ -89,6 +89,18 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       if (on_grid_boundary[v]) roles[v] = feature[v] ? VertexRole::Fixed : VertexRole::OnSurface;
   }
   const Eigen::MatrixX3d unsmoothed = r.hexes.hex.V;
+  // Each inner vertex of a padding hex moved as its outer copy moved since `from`.
+  auto carry_inner = [&](const Eigen::MatrixX3d& from) {
+    if (!opt.padding) return;
+    std::vector<char> carried(r.hexes.hex.V.rows(), 0);
+    for (Eigen::Index h = r.hexes.hex.H.rows() - B0.rows(); h < r.hexes.hex.H.rows(); ++h)
+      for (int k = 0; k < 4; ++k) {
+        const int inner = r.hexes.hex.H(h, k), outer = r.hexes.hex.H(h, k + 4);
+        if (carried[inner]) continue;
+        carried[inner] = 1;
+        r.hexes.hex.V.row(inner) += r.hexes.hex.V.row(outer) - from.row(outer);
+      }
+  };
   Eigen::MatrixX3d put_back_to = unsmoothed;  // the boundary that put_back_near_inverted() restores
   if (opt.quad_smoothing.iterations > 0) {
     // A polycube edge or corner on a smooth part of the surface is no feature of the solid: its
@@ -118,16 +130,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     // The padding hexes keep their shape: each inner vertex moves with its outer copy (measured
     // with square targets and leash 1: goathead's untangling then started from 568 inverted
     // corners, not 3,373, and the run took 32 s, not 44; fandisk ended with 0 inverted hexes, not 9).
-    if (opt.padding) {
-      std::vector<char> carried(r.hexes.hex.V.rows(), 0);
-      for (Eigen::Index h = r.hexes.hex.H.rows() - B0.rows(); h < r.hexes.hex.H.rows(); ++h)
-        for (int k = 0; k < 4; ++k) {
-          const int inner = r.hexes.hex.H(h, k), outer = r.hexes.hex.H(h, k + 4);
-          if (carried[inner]) continue;
-          carried[inner] = 1;
-          r.hexes.hex.V.row(inner) += r.hexes.hex.V.row(outer) - unsmoothed.row(outer);
-        }
-    }
+    carry_inner(unsmoothed);
     r.seconds_quad_smoothing = seconds_since(t_quads) - r.seconds_quad_untangling;
   }
   t_untangle = std::chrono::steady_clock::now();
@@ -168,6 +171,37 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     r.sliding = slide_hexes(r.hexes.hex, roles, surface, sliding);
     r.seconds_sliding = seconds_since(t_slide);
   }
+  // Hexes still inverted behind boundary quads folded on the surface, which the coverage rule held:
+  // the quads around them are unfolded once more without that rule, the interior follows, and the
+  // result is kept only if fewer hexes stay inverted.
+  const auto t_last = std::chrono::steady_clock::now();
+  for (int round = 0; round < opt.last_unfoldings && opt.quad_untangling.rounds > 0; ++round) {
+    const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+    std::vector<char> seeds(r.hexes.hex.V.rows(), 0);
+    int inverted = 0;
+    for (Eigen::Index h = 0; h < sj.size(); ++h)
+      if (sj[h] <= 0) {
+        ++inverted;
+        for (int k = 0; k < 8; ++k) seeds[r.hexes.hex.H(h, k)] = 1;
+      }
+    if (round == 0) r.last_unfolding_inverted = {inverted, inverted};
+    if (inverted == 0) break;
+    const Eigen::MatrixX3d kept = r.hexes.hex.V;
+    QuadUntanglingOptions last = opt.quad_untangling;
+    last.cover = 0;
+    const QuadUntangling q = untangle_boundary_quads(r.hexes.hex, roles, surface, last, &seeds);
+    carry_inner(kept);
+    untangle_hexes(r.hexes.hex, roles, follow);
+    const int after = static_cast<int>((scaled_jacobians(r.hexes.hex).array() <= 0).count());
+    if (after >= inverted) {
+      r.hexes.hex.V = kept;
+      break;
+    }
+    r.last_unfolding_inverted[1] = after;
+    r.last_quad_untangling.moved += q.moved;
+    ++r.last_unfoldings_kept;
+  }
+  r.seconds_quad_untangling += seconds_since(t_last);
   r.seconds_optimize = seconds_since(t);
   r.folded_quad_corners = folded_quad_corners(r.hexes.hex, surface);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);

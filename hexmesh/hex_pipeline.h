@@ -1,5 +1,7 @@
 #pragma once
 // The whole pipeline: surface -> polycube map -> volumetric map -> hex mesh.
+#include <array>
+
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_optimization.h"
 #include "hexmesh/hex_quality.h"
@@ -40,6 +42,10 @@ struct HexPipelineOptions {
   /// Boundary quad corners folded on the surface unfolded, on the map's boundary and again after the
   /// quad smoothing (rounds 0: not; nor when the quad smoothing is off).
   QuadUntanglingOptions quad_untangling;
+  /// At the end, hexes still inverted: the boundary quads around them unfolded without the
+  /// coverage rule and the interior untangled after them, kept if fewer hexes stay inverted; at
+  /// most this many times while it is kept.
+  int last_unfoldings = 3;
   int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
   int put_back_passes = 3;  ///< each followed by untangle_hexes()
   int smoothing_sweeps = 30;
@@ -57,6 +63,9 @@ struct HexPipelineResult {
   QuadSmoothing quad_smoothing;   ///< of the boundary quads, before untangling
   QuadUntangling map_quad_untangling;       ///< of the map's boundary quads, before the smoothing
   QuadUntangling smoothed_quad_untangling;  ///< after the smoothing
+  QuadUntangling last_quad_untangling;  ///< moved: of the kept last unfoldings (last_unfoldings)
+  std::array<int, 2> last_unfolding_inverted{0, 0};  ///< inverted hexes before and after them
+  int last_unfoldings_kept = 0;
   int folded_quad_corners = 0;    ///< of the final mesh's boundary quads (folded_quad_corners())
   int put_back_near_inverted = 0; ///< smoothed boundary vertices put back around inverted hexes
   double seconds_quad_smoothing = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
 #include "core/exact_geometry.h"
 #include "core/progress.h"
 #include "hexmesh/boundary_projection.h"
@@ -175,8 +176,11 @@ int folded_quad_corners(const HexMesh& mesh, const TriMesh& surface) {
 }
 
 QuadUntangling untangle_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
-                                       const QuadUntanglingOptions& opt) {
+                                       const QuadUntanglingOptions& opt, const std::vector<char>* seeds) {
   check_roles("untangle_boundary_quads", roles, mesh);
+  if (seeds && seeds->size() != static_cast<size_t>(mesh.V.rows()))
+    throw InvalidInput("untangle_boundary_quads: " + std::to_string(seeds->size()) + " seed flags for " +
+                       std::to_string(mesh.V.rows()) + " vertices");
   QuadUntangling out;
   const Eigen::MatrixX4i B = hex_boundary(mesh.H);
   const BoundaryProjector projector(surface, mesh);
@@ -205,7 +209,8 @@ QuadUntangling untangle_boundary_quads(HexMesh& mesh, const std::vector<VertexRo
       std::vector<char> in(static_cast<size_t>(mesh.V.rows()), 0);
       for (Eigen::Index i = 0; i < B.rows(); ++i)
         for (int k = 0; k < 4; ++k)
-          if (corner_quality(mesh.V, B, i, k, normal[static_cast<size_t>(4 * i + k)]) < opt.below) in[B(i, k)] = 1;
+          if ((!seeds || (*seeds)[B(i, k)]) && corner_quality(mesh.V, B, i, k, normal[static_cast<size_t>(4 * i + k)]) < opt.below)
+            in[B(i, k)] = 1;
       for (int ring = 0; ring < opt.rings; ++ring) {
         std::vector<char> grown = in;
         for (size_t v = 0; v < in.size(); ++v)

@@ -60,8 +60,9 @@ int folded_quad_corners(const HexMesh& mesh, const TriMesh& surface);
 /// the rounds. Then the coverage rule (opt.cover). Only the boundary moves; the hexes behind it
 /// are left to untangle_hexes().
 /// @param roles  #mesh.V
-/// @throws InvalidInput if roles does not have #V entries
+/// @param seeds  if given (#mesh.V flags), only bad corners at flagged vertices start regions
+/// @throws InvalidInput if roles or seeds do not have #V entries
 QuadUntangling untangle_boundary_quads(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
-                                       const QuadUntanglingOptions& opt = {});
+                                       const QuadUntanglingOptions& opt = {}, const std::vector<char>* seeds = nullptr);
 
 }  // namespace polyhex

@@ -49,6 +49,10 @@ void expect_fits_the_surface(const TriMesh& s, const HexPipelineResult& r, doubl
   EXPECT_LT(r.hausdorff_relative, 0.01);
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, volume_tolerance);
   EXPECT_EQ(r.volume.untangle_iterations > 0, r.volume.inverted_before > 0);
+  // The last unfoldings are kept only where they leave fewer hexes inverted.
+  EXPECT_LE(r.last_unfolding_inverted[1], r.last_unfolding_inverted[0]);
+  EXPECT_EQ(r.last_unfolding_inverted[1], r.quality.inverted);
+  EXPECT_EQ(r.last_unfoldings_kept > 0, r.last_unfolding_inverted[1] < r.last_unfolding_inverted[0]);
 }
 
 TEST(HexPipeline, BoxGivesAPerfectGrid) {
@@ -115,6 +119,26 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   EXPECT_GT(r.quality.min, 0.2);   // measured 0.610
   EXPECT_GT(r.quality.mean, 0.85);  // measured 0.934
   expect_fits_the_surface(s, r);
+}
+
+// bunny at the bench's 10,000 cells: padding hexes behind boundary quads folded on the surface
+// near its tail, which the coverage rule of the unfolding held, are inverted until the last
+// unfoldings (measured 7 before them, 0 after).
+TEST(HexPipeline, BunnyHasNoInvertedHex) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("bunny.obj"));
+  HexPipelineOptions opt;
+  opt.cells = 10000;
+  const HexPipelineResult r = hex_pipeline(s, 0, opt);
+  summary("bunny", s, r);
+  std::cout << "bunny: inverted hexes before / after the last unfoldings " << r.last_unfolding_inverted[0] << " / "
+            << r.last_unfolding_inverted[1] << "\n";
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.mean, 0.8);  // measured 0.837
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  // The polycube has no room for the tips of the ears: measured 0.078.
+  EXPECT_LT(r.hausdorff_relative, 0.1);
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.984
 }
 
 }  // namespace

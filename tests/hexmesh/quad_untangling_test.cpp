@@ -59,8 +59,25 @@ TEST(QuadUntangling, UnfoldedGridIsLeftAlone) {
   EXPECT_EQ(s.mesh.V, start);
 }
 
-TEST(QuadUntangling, RolesMustMatch) {
+TEST(QuadUntangling, OnlySeededFoldsStartRegions) {
   FoldedTop s;
+  const Eigen::MatrixX3d start = s.mesh.V;
+  const int folded = folded_quad_corners(s.mesh, s.box);
+  std::vector<char> none(static_cast<size_t>(s.mesh.V.rows()), 0), all(none.size(), 1);
+  const QuadUntangling unseeded = untangle_boundary_quads(s.mesh, s.roles, s.box, {}, &none);
+  EXPECT_EQ(unseeded.moved, 0);
+  EXPECT_EQ(unseeded.folded_after, folded);
+  EXPECT_EQ(s.mesh.V, start);
+  const QuadUntangling seeded = untangle_boundary_quads(s.mesh, s.roles, s.box, {}, &all);
+  EXPECT_EQ(seeded.folded_after, 0);
+  EXPECT_EQ(folded_quad_corners(s.mesh, s.box), 0);
+  test::expect_moved_on_top_face(s.mesh, s.roles, start);
+}
+
+TEST(QuadUntangling, RolesAndSeedsMustMatch) {
+  FoldedTop s;
+  std::vector<char> seeds(static_cast<size_t>(s.mesh.V.rows()) - 1, 1);
+  EXPECT_THROW(untangle_boundary_quads(s.mesh, s.roles, s.box, {}, &seeds), InvalidInput);
   s.roles.pop_back();
   EXPECT_THROW(untangle_boundary_quads(s.mesh, s.roles, s.box), InvalidInput);
 }
