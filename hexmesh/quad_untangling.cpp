@@ -87,7 +87,8 @@ double corner_energy(const Corners2D& p, const Eigen::MatrixX3d& X, double eps, 
     const double D = p.n[c].dot(u.cross(w)) / L2, tr = (u.squaredNorm() + w.squaredNorm()) / L2;
     lowest = std::min(lowest, D);
     bad += D <= 0;
-    const double ch = untangle_chi(D, eps), dch = ch / std::sqrt(eps * eps + D * D);
+    double root = 0;
+    const double ch = untangle_chi(D, eps, &root), dch = ch / root;
     const double g = (D * D + 1) / ch;
     E += L2 * (tr + lambda * (D * D + 1)) / ch;
     if (!G) continue;

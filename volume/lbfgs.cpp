@@ -126,41 +126,52 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
     return result;
   }
 
-  std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;  // (s, y), newest last
+  // Correction pairs (s, y) and, with a preconditioner, Py = P^-1 y, newest last. P is linear, so
+  // P^-1 y = P^-1 g_next - P^-1 g and P^-1 of the two-loop vector q = -g - sum a_i y_i is
+  // P^-1 (-g) - sum a_i P^-1 y_i: one solve per iteration (P^-1 g at the new point), not two.
+  struct Pair {
+    Eigen::VectorXd s, y, Py;
+  };
+  std::deque<Pair> pairs;
   std::vector<double> a(static_cast<size_t>(std::max(opt.memory, 1)));
   LineSearch search(f, opt, &result.evaluations);
+  Eigen::VectorXd Pg, Pg_prev;  // P^-1 g at cur and at the point before it
+  bool pending = false;         // pairs.back().Py waits for P^-1 g at cur
+  bool have_Pg = false;
   while (result.iterations < opt.max_iterations) {
+    if (precondition && !have_Pg) {
+      Pg = cur.g;
+      precondition(Pg);
+      have_Pg = true;
+      if (pending) pairs.back().Py = Pg - Pg_prev;
+    }
+    pending = false;
     // Two-loop recursion: d = -H g.
     Eigen::VectorXd d = -cur.g;
     for (int i = static_cast<int>(pairs.size()) - 1; i >= 0; --i) {
-      const auto& [s, y] = pairs[static_cast<size_t>(i)];
-      a[static_cast<size_t>(i)] = s.dot(d) / y.dot(s);
-      d -= a[static_cast<size_t>(i)] * y;
+      const Pair& p = pairs[static_cast<size_t>(i)];
+      a[static_cast<size_t>(i)] = p.s.dot(d) / p.y.dot(p.s);
+      d -= a[static_cast<size_t>(i)] * p.y;
+    }
+    if (precondition) {
+      d = -Pg;
+      for (size_t i = 0; i < pairs.size(); ++i) d -= a[i] * pairs[i].Py;
     }
     double alpha = 1;
     if (!pairs.empty()) {
-      const auto& [s, y] = pairs.back();
-      if (precondition) {
-        Eigen::VectorXd Py = y;
-        precondition(Py);
-        precondition(d);
-        d *= s.dot(y) / y.dot(Py);
-      } else {
-        d *= s.dot(y) / y.squaredNorm();
-      }
+      const Pair& p = pairs.back();
+      d *= p.s.dot(p.y) / (precondition ? p.y.dot(p.Py) : p.y.squaredNorm());
     } else {
-      if (precondition) precondition(d);
       alpha = opt.first_step / d.lpNorm<Eigen::Infinity>();
     }
     for (size_t i = 0; i < pairs.size(); ++i) {
-      const auto& [s, y] = pairs[i];
-      d += (a[i] - y.dot(d) / y.dot(s)) * s;
+      const Pair& p = pairs[i];
+      d += (a[i] - p.y.dot(d) / p.y.dot(p.s)) * p.s;
     }
     cur.slope = cur.g.dot(d);
     if (!(cur.slope < 0)) {  // not a descent direction: restart from steepest descent
       pairs.clear();
-      d = -cur.g;
-      if (precondition) precondition(d);
+      d = precondition ? Eigen::VectorXd(-Pg) : Eigen::VectorXd(-cur.g);
       alpha = opt.first_step / d.lpNorm<Eigen::Infinity>();
       cur.slope = cur.g.dot(d);
     }
@@ -176,10 +187,15 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
     Eigen::VectorXd s = next.x - cur.x, y = next.g - cur.g;
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
-      pairs.emplace_back(std::move(s), std::move(y));
+      pairs.push_back({std::move(s), std::move(y), {}});
       if (static_cast<int>(pairs.size()) > std::max(opt.memory, 1)) pairs.pop_front();
+      pending = precondition != nullptr;
     }
     cur = std::move(next);
+    if (precondition) {
+      Pg_prev.swap(Pg);
+      have_Pg = false;
+    }
     if (decrease <= opt.f_tolerance * std::abs(cur.f) ||
         cur.g.lpNorm<Eigen::Infinity>() <= opt.g_tolerance * g0) {
       result.converged = true;

@@ -19,13 +19,6 @@
 
 namespace polyhex {
 
-// Written without cancellation for D < 0, where it is tiny and positive: it is what keeps the
-// energy finite (and huge) on inverted tets.
-double untangle_chi(double D, double eps) {
-  const double s = std::sqrt(eps * eps + D * D);
-  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
-}
-
 double untangle_initial_eps(std::vector<double>& nonpositive) {
   // A fifth of the det J that 10% of the inverted tets fall below: the barrier is sharp for most
   // of them from the start, and a few wildly inverted ones (slivers under a stretched boundary,
@@ -131,8 +124,9 @@ void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const RowsX3d& 
     const double D = J.row(0).dot(C.row(0));
     out.dmin = std::min(out.dmin, D);
     out.nonpositive += D <= 0;
-    const double c = untangle_chi(D, eps);
-    const double dc = c / std::sqrt(eps * eps + D * D);  // d chi / d D
+    double root = 0;
+    const double c = untangle_chi(D, eps, &root);
+    const double dc = c / root;  // d chi / d D
     const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
     const double tr = J.squaredNorm();
     const double f = tr * c23;

@@ -1,6 +1,7 @@
 #pragma once
 // Foldover-free untangling of a tet map with fixed vertices, after Garanzha, Kaporin, Kudryavtseva,
 // Protais, Ray, Sokolov, "Foldover-free maps in 50 lines of code", ACM TOG 40(4), SIGGRAPH 2021.
+#include <cmath>
 #include <vector>
 
 #include "core/mesh.h"
@@ -47,8 +48,15 @@ struct UntangleOptions {
 };
 
 /// The pieces of the method that other foldover-free energies share (hexmesh/quad_untangling's 2D
-/// one): chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2;
-double untangle_chi(double D, double eps);
+/// one): chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2 (without cancellation for D < 0, where it is
+/// tiny and positive: it keeps the energy finite, and huge, on inverted tets),
+/// its derivative in D being chi / sqrt(eps^2 + D^2) (*root receives that root); inline, as it is
+/// evaluated for every tet at every step;
+inline double untangle_chi(double D, double eps, double* root = nullptr) {
+  const double s = std::sqrt(eps * eps + D * D);
+  if (root) *root = s;
+  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
+}
 /// the first eps from the non-positive det J (reordered): a fifth of |det J| at their 10% quantile,
 /// at least 1e-6;
 double untangle_initial_eps(std::vector<double>& nonpositive);

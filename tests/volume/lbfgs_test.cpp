@@ -109,5 +109,26 @@ TEST(Lbfgs, PreconditionerWithTheExactHessianConvergesAtOnce) {
   EXPECT_GT(plain.iterations, 10 * pre.iterations) << "the preconditioner must matter";
 }
 
+// A solve of the preconditioner is the costly part of an iteration (a CHOLMOD solve on the volume
+// map): one per iteration, and the result that of gamma P^-1 with P^-1 y solved on its own.
+TEST(Lbfgs, OnePreconditionerSolvePerIteration) {
+  const Chain f(200);
+  const Eigen::VectorXd solution = Eigen::LLT<Eigen::MatrixXd>(f.A).solve(f.b);
+  int solves = 0;
+  const Preconditioner jacobi = [&](Eigen::VectorXd& v) {
+    ++solves;
+    v = v.cwiseQuotient(f.A.diagonal());
+  };
+  LbfgsOptions opt;
+  opt.max_iterations = 1000;
+  opt.g_tolerance = 1e-9;
+  opt.f_tolerance = 0;
+  const LbfgsResult r = minimize_lbfgs(std::cref(f), Eigen::VectorXd::Zero(200), opt, jacobi);
+  EXPECT_TRUE(r.converged);
+  EXPECT_GT(r.iterations, 20);
+  EXPECT_LE(solves, r.iterations + 1);
+  EXPECT_LE((r.x - solution).cwiseAbs().maxCoeff(), 1e-6 * solution.cwiseAbs().maxCoeff());
+}
+
 }  // namespace
 }  // namespace polyhex
