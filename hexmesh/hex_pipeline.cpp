@@ -37,10 +37,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     std::vector<char> fixed(r.volume.tets.V.rows(), 1);
     for (int v : r.volume.harmonic->free_vertices()) fixed[v] = 0;
     UntangleOptions quantized = opt.volume.untangle;
-    quantized.max_stalled_outer = 3;  // tets the volume map left inverted stay so:
-    // the repair ends when it is back to their count (kitten at 10,000 cells: 7 -> 5 in 3 outer
-    // iterations, 10.6 s; 3 more stalled at 5, 8.3 s)
-    quantized.stop_at_inverted = r.volume.inverted_after;
+    quantized.max_stalled_outer = 3;  // tets the volume map left inverted stay so
     const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed, quantized, r.volume.harmonic->preconditioner());
     if (u.inverted_after > std::max<double>(r.volume.inverted_after,
                                             opt.volume.max_inverted_fraction * static_cast<double>(r.volume.tets.T.rows())))

@@ -14,13 +14,10 @@ namespace polyhex {
 
 /// The volume map options of the hex stage: up to 0.1% of the image tets may stay inverted (locked
 /// by the boundary; measured: 5 of 51,129 on Max-Planck, 10 of 81,614 on kitten); the hexes
-/// pulled back through them are untangled with the others and counted in the quality report. The
-/// untangling stops after 3 outer iterations that do not lower the count, not 8 (kitten at 10,000
-/// cells: 5 tets stay inverted either way; volume map 45.7 -> 29.2 s, same hex quality).
+/// pulled back through them are untangled with the others and counted in the quality report.
 inline VolumeMapOptions lenient_volume() {
   VolumeMapOptions v;
   v.max_inverted_fraction = 1e-3;
-  v.untangle.max_stalled_outer = 3;
   return v;
 }
 

@@ -276,7 +276,6 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
       } else if (inverted > 0 && ++stalled >= opt.max_stalled_outer) {
         break;  // the same tets stay inverted: a configuration the fixed vertices lock
       }
-      if (opt.stop_at_inverted > 0 && inverted <= opt.stop_at_inverted) break;
       eps = untangle_next_eps(E, E_prev, min_det, eps, opt.min_sigma);
     }
   }

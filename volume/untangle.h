@@ -40,9 +40,6 @@ struct UntangleOptions {
   /// Stop once this many outer iterations in a row did not lower the number of inverted tets
   /// below its fewest so far (tets that the fixed vertices lock stay inverted whatever eps does).
   int max_stalled_outer = 8;
-  /// When positive: stop after the first outer iteration that leaves at most this many tets
-  /// inverted (a repair that only has to get back to a known count; 0: on until E stalls).
-  int stop_at_inverted = 0;
   /// Stop after the outer iteration that passes this: a safety cap against a hang on a huge mesh,
   /// far beyond normal runs, so that the iteration counts above decide and runs repeat. (At 60 s
   /// bunny's volume map at 10,000 cells, 12 outer iterations in 62 s here, stopped after 11 or 12

@@ -133,15 +133,6 @@ TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
   EXPECT_GT(r.inverted_before, m.T.rows() / 10);
   EXPECT_EQ(r.inverted_after, 0);
   expect_fixed_rows_identical(r.image, image, fixed);
-
-  // Asked to stop at a count: it ends at the first outer iteration that reaches it.
-  UntangleOptions early;
-  early.stop_at_inverted = r.inverted_before / 4;
-  const UntangleResult e = untangle(m, image, fixed, early);
-  EXPECT_LE(e.inverted_after, early.stop_at_inverted);
-  EXPECT_GE(e.iterations, 1);
-  EXPECT_LT(e.iterations, r.iterations);
-  expect_fixed_rows_identical(e.image, image, fixed);
 }
 
 // The pipeline of the volume stage on a ball: tetrahedralize, presplit, harmonic map with the
