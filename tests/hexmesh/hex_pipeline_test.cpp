@@ -105,14 +105,24 @@ TEST(HexPipeline, SphereAndExamples) {
 namespace polyhex {
 namespace {
 
+// A mesh of ../shared/meshes through the whole pipeline at about `cells` hexes, summarized.
+struct SharedRun {
+  TriMesh s;
+  HexPipelineResult r;
+};
+SharedRun run_shared(const std::string& name, const std::string& file, int genus, int cells) {
+  SharedRun run{read_surface(test::shared_mesh(file)), {}};
+  HexPipelineOptions opt;
+  opt.cells = cells;
+  run.r = hex_pipeline(run.s, genus, opt);
+  summary(name, run.s, run.r);
+  return run;
+}
+
 // A real genus-2 mesh through the whole pipeline: no inverted hex, the boundary on the surface.
 TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   POLYHEX_REQUIRE_SHARED();
-  const TriMesh s = read_surface(test::shared_mesh("two-torus.off"));
-  HexPipelineOptions opt;
-  opt.cells = 3000;
-  const HexPipelineResult r = hex_pipeline(s, 2, opt);
-  summary("two-torus", s, r);
+  const auto [s, r] = run_shared("two-torus", "two-torus.off", 2, 3000);
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 3000);
   EXPECT_EQ(r.quality.inverted, 0);
@@ -126,11 +136,7 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
 // unfoldings (measured 7 before them, 0 after).
 TEST(HexPipeline, BunnyHasNoInvertedHex) {
   POLYHEX_REQUIRE_SHARED();
-  const TriMesh s = read_surface(test::shared_mesh("bunny.obj"));
-  HexPipelineOptions opt;
-  opt.cells = 10000;
-  const HexPipelineResult r = hex_pipeline(s, 0, opt);
-  summary("bunny", s, r);
+  const auto [s, r] = run_shared("bunny", "bunny.obj", 0, 10000);
   std::cout << "bunny: inverted hexes before / after the last unfoldings " << r.last_unfolding_inverted[0] << " / "
             << r.last_unfolding_inverted[1] << "\n";
   EXPECT_EQ(r.quality.inverted, 0);
