@@ -125,7 +125,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                      {{"inverted_hexes_before", r.last_unfolding_inverted[0]},
                       {"inverted_hexes_after", r.last_unfolding_inverted[1]},
                       {"rounds_kept", r.last_unfoldings_kept},
-                      {"moved", r.last_quad_untangling.moved}}},
+                      {"moved", r.last_unfolding_moved}}},
                     {"folded_corners_at_end", r.folded_quad_corners}}},
                   {"smoothing_moves", r.smoothing_moves},
                   {"released_surface_vertices", r.released_vertices},

@@ -198,7 +198,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       break;
     }
     r.last_unfolding_inverted[1] = after;
-    r.last_quad_untangling.moved += q.moved;
+    r.last_unfolding_moved += q.moved;
     ++r.last_unfoldings_kept;
   }
   r.seconds_quad_untangling += seconds_since(t_last);

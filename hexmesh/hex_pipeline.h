@@ -63,7 +63,7 @@ struct HexPipelineResult {
   QuadSmoothing quad_smoothing;   ///< of the boundary quads, before untangling
   QuadUntangling map_quad_untangling;       ///< of the map's boundary quads, before the smoothing
   QuadUntangling smoothed_quad_untangling;  ///< after the smoothing
-  QuadUntangling last_quad_untangling;  ///< moved: of the kept last unfoldings (last_unfoldings)
+  int last_unfolding_moved = 0;  ///< OnSurface vertices moved by the kept last unfoldings (last_unfoldings)
   std::array<int, 2> last_unfolding_inverted{0, 0};  ///< inverted hexes before and after them
   int last_unfoldings_kept = 0;
   int folded_quad_corners = 0;    ///< of the final mesh's boundary quads (folded_quad_corners())
