@@ -21,15 +21,13 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-uint64_t key(int a, int b) { return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b); }
-uint64_t ukey(int a, int b) { return a < b ? key(a, b) : key(b, a); }
-
 // A triangle mesh that can split edges and faces, with directed-edge lookup for one-rings.
 class EditableMesh {
  public:
   explicit EditableMesh(const TriMesh& m) {
     for (Eigen::Index v = 0; v < m.V.rows(); ++v) V.push_back(m.V.row(v).transpose());
     vface.assign(V.size(), -1);
+    out_.resize(V.size());
     for (Eigen::Index f = 0; f < m.F.rows(); ++f) add_face(m.F(f, 0), m.F(f, 1), m.F(f, 2));
   }
 
@@ -38,8 +36,9 @@ class EditableMesh {
   std::vector<int> vface;
 
   int face_of(int a, int b) const {
-    auto it = half_.find(key(a, b));
-    return it == half_.end() ? -1 : it->second;
+    for (const auto& [to, f] : out_[static_cast<size_t>(a)])
+      if (to == b) return f;
+    return -1;
   }
   int add_face(int a, int b, int c) {
     F.push_back({-1, -1, -1});
@@ -50,18 +49,27 @@ class EditableMesh {
     auto& t = F[f];
     if (t[0] >= 0)
       for (int k = 0; k < 3; ++k) {
-        auto it = half_.find(key(t[k], t[(k + 1) % 3]));
-        if (it != half_.end() && it->second == f) half_.erase(it);
+        auto& out = out_[static_cast<size_t>(t[k])];
+        for (size_t i = 0; i < out.size(); ++i)
+          if (out[i].first == t[(k + 1) % 3]) {
+            if (out[i].second == f) out.erase(out.begin() + static_cast<std::ptrdiff_t>(i));
+            break;
+          }
       }
     t = {a, b, c};
     for (int k = 0; k < 3; ++k) {
-      half_[key(t[k], t[(k + 1) % 3])] = f;
+      auto& out = out_[static_cast<size_t>(t[k])];
+      const int to = t[(k + 1) % 3];
+      auto it = std::find_if(out.begin(), out.end(), [to](const std::pair<int, int>& h) { return h.first == to; });
+      if (it == out.end()) out.emplace_back(to, f);
+      else it->second = f;
       vface[t[k]] = f;
     }
   }
   int add_vertex(const Vec& p) {
     V.push_back(p);
     vface.push_back(-1);
+    out_.emplace_back();
     return static_cast<int>(V.size()) - 1;
   }
   static int third(const std::array<int, 3>& t, int a, int b) {
@@ -98,6 +106,12 @@ class EditableMesh {
   // Neighbours of v, counter-clockwise seen from outside (for a triangle (v, a, b): a, then b).
   std::vector<int> ring(int v) const {
     std::vector<int> out;
+    ring(v, out);
+    return out;
+  }
+  // The same into `out` (cleared first), so that a search reuses one buffer.
+  void ring(int v, std::vector<int>& out) const {
+    out.clear();
     const auto& t = F[vface[v]];
     const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
     const int start = t[(k + 1) % 3];
@@ -108,11 +122,52 @@ class EditableMesh {
       if (f < 0 || out.size() > 10000) throw MeshingError("surface layout: the mesh is not a closed manifold");
       cur = third(F[f], v, cur);
     } while (cur != start);
-    return out;
   }
 
  private:
-  std::unordered_map<uint64_t, int> half_;
+  // Half-edges by their first vertex: (second vertex, face). A few per vertex, so a linear search
+  // beats a hash map (the corner optimization builds this mesh for every layout it traces).
+  std::vector<std::vector<std::pair<int, int>>> out_;
+};
+
+// The mesh edges that paths run along, each with a value, looked up from either end: a few per
+// vertex, so a linear search beats a hash map (the corner optimization asks for every edge of the
+// mesh at every layout it traces).
+class EdgeValues {
+ public:
+  // The value of edge {a, b}, or nullptr.
+  const int* find(int a, int b) const {
+    if (static_cast<size_t>(a) >= at_.size()) return nullptr;
+    for (const auto& [w, value] : at_[static_cast<size_t>(a)])
+      if (w == b) return &value;
+    return nullptr;
+  }
+  bool contains(int a, int b) const { return find(a, b) != nullptr; }
+  void set(int a, int b, int value) {
+    put(a, b, value);
+    put(b, a, value);
+  }
+  void erase(int a, int b) {
+    remove(a, b);
+    remove(b, a);
+  }
+
+ private:
+  void put(int a, int b, int value) {
+    if (static_cast<size_t>(a) >= at_.size()) at_.resize(static_cast<size_t>(a) + 1);
+    for (auto& [w, v] : at_[static_cast<size_t>(a)])
+      if (w == b) {
+        v = value;
+        return;
+      }
+    at_[static_cast<size_t>(a)].emplace_back(b, value);
+  }
+  void remove(int a, int b) {
+    if (static_cast<size_t>(a) >= at_.size()) return;
+    auto& list = at_[static_cast<size_t>(a)];
+    list.erase(std::remove_if(list.begin(), list.end(), [b](const std::pair<int, int>& h) { return h.first == b; }), list.end());
+  }
+  std::vector<std::vector<std::pair<int, int>>> at_;
 };
 
 class Tracer {
@@ -178,13 +233,21 @@ class Tracer {
       int best_f = -1;
       double best = std::numeric_limits<double>::infinity();
       Eigen::Vector3d best_bary = Eigen::Vector3d::Constant(1.0 / 3);
+      // lower^2 > best decided without the square root where the squares leave no doubt (a
+      // relative margin far beyond their rounding), with it where they do: the same triangles
+      // are skipped as by lower^2 > best alone.
+      double reach = std::numeric_limits<double>::infinity();  // sqrt(best)
       for (size_t f = 0; f < m_.F.size(); ++f) {
-        const double lower = std::max(0.0, (p - centre[f]).norm() - radius[f]);
-        if (lower * lower > best) continue;
+        const double d2 = (p - centre[f]).squaredNorm(), r = radius[f] + reach, r2 = r * r;
+        if (d2 > r2 * (1 + 1e-9)) continue;
+        if (!(d2 < r2 * (1 - 1e-9))) {
+          const double lower = std::max(0.0, std::sqrt(d2) - radius[f]);
+          if (lower * lower > best) continue;
+        }
         const auto& t = m_.F[f];
         const Eigen::Vector3d w = closest_barycentric(p, m_.V[t[0]], m_.V[t[1]], m_.V[t[2]]);
         const double dist = (w[0] * m_.V[t[0]] + w[1] * m_.V[t[1]] + w[2] * m_.V[t[2]] - p).squaredNorm();
-        if (dist < best) best = dist, best_f = static_cast<int>(f), best_bary = w;
+        if (dist < best) best = dist, best_f = static_cast<int>(f), best_bary = w, reach = std::sqrt(best);
       }
       if (best_f < 0) throw MeshingError("surface layout: corner " + std::to_string(c) + " is not a finite point");
       const auto t = m_.F[best_f];
@@ -310,12 +373,12 @@ class Tracer {
   // paths and corners have room for the paths still to leave them.
   void make_room(int v) {
     for (int w : m_.ring(v))
-      if (blocked_[w] && !path_edges_.count(ukey(v, w))) split_free(v, w);
+      if (blocked_[w] && !path_edges_.contains(v, w)) split_free(v, w);
     // Link edges of v whose ends are both blocked (the sector between two paths has no free vertex).
     const std::vector<int> ring = m_.ring(v);
     for (size_t i = 0; i < ring.size(); ++i) {
       const int a = ring[i], b = ring[(i + 1) % ring.size()];
-      if (blocked_[a] && blocked_[b] && !path_edges_.count(ukey(a, b)) && m_.has_edge(a, b)) split_free(a, b);
+      if (blocked_[a] && blocked_[b] && !path_edges_.contains(a, b) && m_.has_edge(a, b)) split_free(a, b);
     }
   }
 
@@ -336,21 +399,31 @@ class Tracer {
     std::vector<int> best;
     double best_len = std::numeric_limits<double>::infinity();
     if (std::find(from.begin(), from.end(), b) != from.end() && std::find(to.begin(), to.end(), a) != to.end() &&
-        !path_edges_.count(ukey(a, b))) {
+        !path_edges_.contains(a, b)) {
       best = {a, b};
       best_len = (m_.V[a] - m_.V[b]).norm();
     }
     // A* towards b: the straight distance to b is a consistent lower bound of what is left (and
     // exactly the last hop from a target).
-    std::unordered_map<int, double> dist;
-    std::unordered_map<int, int> prev;
+    // Distances and predecessors of the vertices reached, reset after the search.
+    std::vector<double>& dist = dist_;
+    std::vector<int>& prev = prev_;
+    dist.resize(m_.V.size(), std::numeric_limits<double>::infinity());
+    prev.resize(m_.V.size(), -1);
+    std::vector<int>& reached = reached_;
+    reached.clear();
+    auto reach = [&](int v, double l, int from) {
+      if (dist[static_cast<size_t>(v)] == std::numeric_limits<double>::infinity()) reached.push_back(v);
+      dist[static_cast<size_t>(v)] = l;
+      prev[static_cast<size_t>(v)] = from;
+    };
     using Item = std::tuple<double, double, int>;  // (dist + straight distance to b, dist, vertex)
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     auto push = [&](int v, double l) { queue.push({l + (m_.V[v] - m_.V[b]).norm(), l, v}); };
     for (int s : from)
       if (!blocked_[s]) {
         const double l = (m_.V[a] - m_.V[s]).norm();
-        if (!dist.count(s) || l < dist[s]) dist[s] = l, prev[s] = a, push(s, l);
+        if (l < dist[static_cast<size_t>(s)]) reach(s, l, a), push(s, l);
       }
     while (!queue.empty()) {
       const auto [fv, dv, v] = queue.top();
@@ -367,17 +440,17 @@ class Tracer {
           std::reverse(best.begin(), best.end());
         }
       }
-      for (int w : m_.ring(v)) {
+      m_.ring(v, ring_);
+      for (int w : ring_) {
         if (blocked_[w]) continue;
         const double l = dv + (m_.V[v] - m_.V[w]).norm();
-        auto it = dist.find(w);
-        if (it == dist.end() || l < it->second) {
-          dist[w] = l;
-          prev[w] = v;
+        if (l < dist[static_cast<size_t>(w)]) {
+          reach(w, l, v);
           push(w, l);
         }
       }
     }
+    for (int v : reached) dist[static_cast<size_t>(v)] = std::numeric_limits<double>::infinity();
     return best;
   }
 
@@ -399,9 +472,9 @@ class Tracer {
     std::vector<int> avoided;
     for (int alternative = 0; !path.empty(); ++alternative) {
       paths_[e] = path;
-      for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_[ukey(path[i], path[i + 1])] = 2 * e + (path[i] < path[i + 1]);
+      for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_.set(path[i], path[i + 1], 2 * e + (path[i] < path[i + 1]));
       if (!check_cuts_ || traced_ + 1 < d_.V.rows() || cuts_agree(e)) break;
-      for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_.erase(ukey(path[i], path[i + 1]));
+      for (size_t i = 0; i + 1 < path.size(); ++i) path_edges_.erase(path[i], path[i + 1]);
       paths_[e].clear();
       if (alternative == 2) {
         path.clear();
@@ -433,7 +506,7 @@ class Tracer {
         stack.pop_back();
         for (int k = 0; k < 3; ++k) {
           const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
-          if (path_edges_.count(ukey(u, v))) continue;
+          if (path_edges_.contains(u, v)) continue;
           const int g = m_.face_of(v, u);
           if (g >= 0 && component[g] < 0) component[g] = count, stack.push_back(g);
         }
@@ -489,7 +562,7 @@ class Tracer {
         front[s].pop_front();
         for (int k = 0; k < 3; ++k) {
           const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
-          if (path_edges_.count(ukey(u, v))) continue;
+          if (path_edges_.contains(u, v)) continue;
           const int g = m_.face_of(v, u);
           if (g < 0) continue;
           if (side[g] == 0) {
@@ -509,10 +582,10 @@ class Tracer {
     for (int f : part[exhausted])
       for (int k = 0; k < 3; ++k) {
         const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
-        auto it = path_edges_.find(ukey(u, v));
-        if (it == path_edges_.end()) continue;
-        const bool forward = (it->second & 1) == (u < v);  // the path runs u -> v: f is on its left
-        around_surface.insert({it->second / 2, forward ? 0 : 1});
+        const int* value = path_edges_.find(u, v);
+        if (!value) continue;
+        const bool forward = (*value & 1) == (u < v);  // the path runs u -> v: f is on its left
+        around_surface.insert({*value / 2, forward ? 0 : 1});
       }
     const std::vector<char> region = exhausted == 0 ? left_region : domain_region(right_facet_[e]);
     for (int f = 0; f < nq; ++f) {
@@ -544,17 +617,23 @@ class Tracer {
     for (Eigen::Index f = 0; f < d_.Q.rows(); ++f)
       facet_of[canonical({d_.Q(f, 0), d_.Q(f, 1), d_.Q(f, 2), d_.Q(f, 3)})] = static_cast<int>(f);
     std::vector<std::unordered_map<int, int>> next(count);  // boundary: vertex -> next vertex
-    std::vector<long long> faces(count, 0);
-    std::vector<std::set<int>> verts(count);
-    std::vector<std::set<uint64_t>> edges(count);
-    for (int f = 0; f < nf; ++f) {
+    // Euler characteristic of each patch: its faces, distinct vertices and distinct edges (an edge
+    // counted from its one half-edge in the patch, or from the smaller end when both are in it).
+    std::vector<long long> faces(count, 0), verts(count, 0), edges(count, 0);
+    std::vector<int> counted_in(m_.V.size(), -1);  // patch whose vertex count has the vertex
+    std::vector<int> first(static_cast<size_t>(count) + 1, 0), order(static_cast<size_t>(nf));
+    for (int f = 0; f < nf; ++f) ++first[static_cast<size_t>(component[f]) + 1];
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    for (int f = 0; f < nf; ++f) order[static_cast<size_t>(first[static_cast<size_t>(component[f])]++)] = f;  // by patch, then f
+    for (int f : order) {
       const int c = component[f];
       ++faces[c];
       for (int k = 0; k < 3; ++k) {
         const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
-        verts[c].insert(u);
-        edges[c].insert(ukey(u, v));
-        if (path_edges_.count(ukey(u, v))) {
+        if (counted_in[static_cast<size_t>(u)] != c) counted_in[static_cast<size_t>(u)] = c, ++verts[c];
+        const int g = m_.face_of(v, u);
+        if (g < 0 || component[g] != c || u < v) ++edges[c];
+        if (path_edges_.contains(u, v)) {
           if (next[c].count(u)) throw MeshingError("surface layout: a patch boundary touches itself");
           next[c][u] = v;
         }
@@ -563,7 +642,7 @@ class Tracer {
     std::vector<char> used(d_.Q.rows(), 0);
     std::vector<int> comp_facet(count, -1);
     for (int c = 0; c < count; ++c) {
-      if (static_cast<long long>(verts[c].size()) - static_cast<long long>(edges[c].size()) + faces[c] != 1)
+      if (verts[c] - edges[c] + faces[c] != 1)
         throw MeshingError("surface layout: patch " + std::to_string(c) + " is not a disk");
       std::vector<int> corners;
       if (next[c].empty()) throw MeshingError("surface layout: patch " + std::to_string(c) + " has no boundary");
@@ -597,7 +676,9 @@ class Tracer {
   std::map<std::pair<int, int>, int> edge_id_;      // domain edge by its corners, smaller first
   std::vector<int> left_facet_, right_facet_;      // facet with the edge from E(e,0) to E(e,1) in its order, and the other
   std::vector<std::vector<int>> paths_;
-  std::unordered_map<uint64_t, int> path_edges_;  // 2 e + 1 if the path of e runs from the smaller end, 2 e if not
+  EdgeValues path_edges_;  // 2 e + 1 if the path of e runs from the smaller end, 2 e if not
+  std::vector<double> dist_;    // shortest(): infinity but during a search
+  std::vector<int> prev_, reached_, ring_;
   int split_edges_ = 0, split_faces_ = 0;
   Eigen::Index traced_ = 0;  // edges traced so far
   unsigned seed_;
