@@ -21,13 +21,78 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
+// Half-edges by their first vertex, (second vertex, face) each, in any order: seven in one cache
+// line per vertex, the rest (vertices of high degree, as corners get) in an overflow list. The
+// corner optimization builds a mesh for every layout it traces, so no allocation per vertex and
+// no hashing.
+class HalfEdges {
+ public:
+  void add_vertex() { at_.emplace_back(); }
+  int face(int a, int b) const {
+    const Slots& s = at_[static_cast<size_t>(a)];
+    const int inline_count = std::min(s.n, kInline);
+    for (int i = 0; i < inline_count; ++i)
+      if (s.slot[i].to == b) return s.slot[i].face;
+    if (s.n > kInline)
+      for (const Slot& x : overflow_[static_cast<size_t>(s.more)])
+        if (x.to == b) return x.face;
+    return -1;
+  }
+  // Half-edge (a, b) of face f: added, or its face replaced.
+  void set(int a, int b, int f) {
+    if (Slot* x = find(a, b)) {
+      x->face = f;
+      return;
+    }
+    Slots& s = at_[static_cast<size_t>(a)];
+    if (s.n < kInline) {
+      s.slot[s.n] = {b, f};
+    } else {
+      if (s.more < 0) s.more = static_cast<int>(overflow_.size()), overflow_.emplace_back();
+      overflow_[static_cast<size_t>(s.more)].push_back({b, f});
+    }
+    ++s.n;
+  }
+  // Removes half-edge (a, b) if face f has it.
+  void erase(int a, int b, int f) {
+    Slot* x = find(a, b);
+    if (!x || x->face != f) return;
+    Slots& s = at_[static_cast<size_t>(a)];
+    *x = s.n > kInline ? overflow_[static_cast<size_t>(s.more)].back() : s.slot[s.n - 1];
+    if (s.n > kInline) overflow_[static_cast<size_t>(s.more)].pop_back();
+    --s.n;
+  }
+
+ private:
+  static constexpr int kInline = 7;
+  struct Slot {
+    int to = -1, face = -1;
+  };
+  struct Slots {
+    Slot slot[kInline];
+    int n = 0, more = -1;  // half-edges, index in overflow_ of those beyond kInline
+  };
+  Slot* find(int a, int b) {
+    Slots& s = at_[static_cast<size_t>(a)];
+    const int inline_count = std::min(s.n, kInline);
+    for (int i = 0; i < inline_count; ++i)
+      if (s.slot[i].to == b) return &s.slot[i];
+    if (s.n > kInline)
+      for (Slot& x : overflow_[static_cast<size_t>(s.more)])
+        if (x.to == b) return &x;
+    return nullptr;
+  }
+  std::vector<Slots> at_;
+  std::vector<std::vector<Slot>> overflow_;
+};
+
 // A triangle mesh that can split edges and faces, with directed-edge lookup for one-rings.
 class EditableMesh {
  public:
   explicit EditableMesh(const TriMesh& m) {
     for (Eigen::Index v = 0; v < m.V.rows(); ++v) V.push_back(m.V.row(v).transpose());
     vface.assign(V.size(), -1);
-    out_.resize(V.size());
+    for (size_t v = 0; v < V.size(); ++v) half_.add_vertex();
     for (Eigen::Index f = 0; f < m.F.rows(); ++f) add_face(m.F(f, 0), m.F(f, 1), m.F(f, 2));
   }
 
@@ -35,11 +100,7 @@ class EditableMesh {
   std::vector<std::array<int, 3>> F;
   std::vector<int> vface;
 
-  int face_of(int a, int b) const {
-    for (const auto& [to, f] : out_[static_cast<size_t>(a)])
-      if (to == b) return f;
-    return -1;
-  }
+  int face_of(int a, int b) const { return half_.face(a, b); }
   int add_face(int a, int b, int c) {
     F.push_back({-1, -1, -1});
     set_face(static_cast<int>(F.size()) - 1, a, b, c);
@@ -48,28 +109,17 @@ class EditableMesh {
   void set_face(int f, int a, int b, int c) {
     auto& t = F[f];
     if (t[0] >= 0)
-      for (int k = 0; k < 3; ++k) {
-        auto& out = out_[static_cast<size_t>(t[k])];
-        for (size_t i = 0; i < out.size(); ++i)
-          if (out[i].first == t[(k + 1) % 3]) {
-            if (out[i].second == f) out.erase(out.begin() + static_cast<std::ptrdiff_t>(i));
-            break;
-          }
-      }
+      for (int k = 0; k < 3; ++k) half_.erase(t[k], t[(k + 1) % 3], f);
     t = {a, b, c};
     for (int k = 0; k < 3; ++k) {
-      auto& out = out_[static_cast<size_t>(t[k])];
-      const int to = t[(k + 1) % 3];
-      auto it = std::find_if(out.begin(), out.end(), [to](const std::pair<int, int>& h) { return h.first == to; });
-      if (it == out.end()) out.emplace_back(to, f);
-      else it->second = f;
+      half_.set(t[k], t[(k + 1) % 3], f);
       vface[t[k]] = f;
     }
   }
   int add_vertex(const Vec& p) {
     V.push_back(p);
     vface.push_back(-1);
-    out_.emplace_back();
+    half_.add_vertex();
     return static_cast<int>(V.size()) - 1;
   }
   static int third(const std::array<int, 3>& t, int a, int b) {
@@ -125,9 +175,7 @@ class EditableMesh {
   }
 
  private:
-  // Half-edges by their first vertex: (second vertex, face). A few per vertex, so a linear search
-  // beats a hash map (the corner optimization builds this mesh for every layout it traces).
-  std::vector<std::vector<std::pair<int, int>>> out_;
+  HalfEdges half_;
 };
 
 // The mesh edges that paths run along, each with a value, looked up from either end: a few per
