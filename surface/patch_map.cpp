@@ -68,13 +68,19 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d,
   out.cotangent.assign(static_cast<size_t>(d.Q.rows()), 1);
   std::vector<std::vector<int>> tris(d.Q.rows());
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) tris[layout.face_patch[f]].push_back(static_cast<int>(f));
+  // Index of each interior vertex of the patch at hand among its interior vertices (-1 outside it).
+  std::vector<int> local(static_cast<size_t>(nv), -1);
+  std::vector<int> interior;
   for (Eigen::Index q = 0; q < d.Q.rows(); ++q) {
-    std::unordered_map<int, int> local;
-    std::vector<int> interior;
+    for (int v : interior) local[static_cast<size_t>(v)] = -1;
+    interior.clear();
     for (int t : tris[q])
       for (int k = 0; k < 3; ++k) {
         const int v = m.F(t, k);
-        if (!fixed[v] && local.emplace(v, static_cast<int>(interior.size())).second) interior.push_back(v);
+        if (!fixed[v] && local[static_cast<size_t>(v)] < 0) {
+          local[static_cast<size_t>(v)] = static_cast<int>(interior.size());
+          interior.push_back(v);
+        }
       }
     if (interior.empty()) continue;
     uint64_t key = mix(static_cast<uint64_t>(q), tris[q].size());
@@ -122,10 +128,10 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d,
           const double wk = w(i, k);
           for (const auto& [x, y] : {std::pair{x0, y0}, std::pair{y0, x0}}) {
             if (fixed[x]) continue;
-            const int ix = local.at(x);
+            const int ix = local[static_cast<size_t>(x)];
             trip.emplace_back(ix, ix, wk);
             if (fixed[y]) B.row(ix) += wk * out.U.row(y);
-            else trip.emplace_back(ix, local.at(y), -wk);
+            else trip.emplace_back(ix, local[static_cast<size_t>(y)], -wk);
           }
         }
       Eigen::SparseMatrix<double> L(static_cast<Eigen::Index>(interior.size()), static_cast<Eigen::Index>(interior.size()));
