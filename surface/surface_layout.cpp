@@ -540,8 +540,10 @@ class Tracer {
     return true;
   }
 
-  // Triangles connected across non-path edges: the component of each, and their number.
-  int surface_components(std::vector<int>& component) const {
+  // Triangles connected across non-path edges: the component of each, and their number. across[3 f
+  // + k]: the face across the edge from corner k to k + 1 of face f (-1 for none), or -2 where that
+  // edge is on a path.
+  int surface_components(const std::vector<int>& across, std::vector<int>& component) const {
     const int nf = static_cast<int>(m_.F.size());
     component.assign(nf, -1);
     int count = 0;
@@ -553,9 +555,7 @@ class Tracer {
         const int f = stack.back();
         stack.pop_back();
         for (int k = 0; k < 3; ++k) {
-          const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
-          if (path_edges_.contains(u, v)) continue;
-          const int g = m_.face_of(v, u);
+          const int g = across[static_cast<size_t>(3 * f + k)];
           if (g >= 0 && component[g] < 0) component[g] = count, stack.push_back(g);
         }
       }
@@ -651,8 +651,14 @@ class Tracer {
   Eigen::VectorXi verify() const {
     const int nf = static_cast<int>(m_.F.size());
     Eigen::VectorXi patch = Eigen::VectorXi::Constant(nf, -1);
+    std::vector<int> across(3 * static_cast<size_t>(nf));
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
+        across[static_cast<size_t>(3 * f + k)] = path_edges_.contains(u, v) ? -2 : m_.face_of(v, u);
+      }
     std::vector<int> component;
-    const int count = surface_components(component);
+    const int count = surface_components(across, component);
     if (count != d_.Q.rows())
       throw MeshingError("surface layout: the paths cut the surface into " + std::to_string(count) +
                          " patches, the polycube has " + std::to_string(d_.Q.rows()) + " facets");
@@ -679,9 +685,12 @@ class Tracer {
       for (int k = 0; k < 3; ++k) {
         const int u = m_.F[f][k], v = m_.F[f][(k + 1) % 3];
         if (counted_in[static_cast<size_t>(u)] != c) counted_in[static_cast<size_t>(u)] = c, ++verts[c];
-        const int g = m_.face_of(v, u);
+        // Across a path the face is in another patch, or in this one: the edge counts once
+        // either way, from its smaller end when both of its faces are in the patch.
+        const int a = across[static_cast<size_t>(3 * f + k)];
+        const int g = a == -2 ? m_.face_of(v, u) : a;
         if (g < 0 || component[g] != c || u < v) ++edges[c];
-        if (path_edges_.contains(u, v)) {
+        if (a == -2) {
           if (next[c].count(u)) throw MeshingError("surface layout: a patch boundary touches itself");
           next[c][u] = v;
         }
