@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <deque>
 #include <functional>
 #include <limits>
@@ -275,28 +276,82 @@ class Tracer {
         radius.push_back(std::max({(m_.V[t[0]] - o).norm(), (m_.V[t[1]] - o).norm(), (m_.V[t[2]] - o).norm()}));
       }
     };
+    // The triangles there are before any split, by the grid cell of their sphere's centre: a
+    // corner visits the cells outward from its own until no sphere in farther cells can hold a
+    // closer point. The triangles that splits append are few and tried one by one.
+    add_spheres();
+    const size_t grid_faces = m_.F.size();
+    Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    double rmax = 0, rsum = 0;
+    for (size_t f = 0; f < grid_faces; ++f) {
+      lo = lo.cwiseMin(centre[f]);
+      hi = hi.cwiseMax(centre[f]);
+      rmax = std::max(rmax, radius[f]);
+      rsum += radius[f];
+    }
+    const double h = std::max({2 * rsum / static_cast<double>(std::max<size_t>(grid_faces, 1)),
+                               (hi - lo).maxCoeff() / 64, 1e-300});
+    std::array<int, 3> dims{};
+    for (int k = 0; k < 3; ++k) dims[k] = grid_faces ? static_cast<int>((hi[k] - lo[k]) / h) + 1 : 0;
+    auto cell_of = [&](const Vec& x, int k) { return static_cast<int>(std::floor((x[k] - lo[k]) / h)); };
+    std::vector<int> cell_start(static_cast<size_t>(dims[0]) * dims[1] * dims[2] + 1, 0), cell_faces(grid_faces);
+    auto cell_index = [&](int i, int j, int k) { return (static_cast<size_t>(k) * dims[1] + j) * dims[0] + i; };
+    for (size_t f = 0; f < grid_faces; ++f)
+      ++cell_start[cell_index(std::min(cell_of(centre[f], 0), dims[0] - 1), std::min(cell_of(centre[f], 1), dims[1] - 1),
+                              std::min(cell_of(centre[f], 2), dims[2] - 1)) + 1];
+    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+    {
+      std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
+      for (size_t f = 0; f < grid_faces; ++f)
+        cell_faces[static_cast<size_t>(fill[cell_index(std::min(cell_of(centre[f], 0), dims[0] - 1),
+                                                       std::min(cell_of(centre[f], 1), dims[1] - 1),
+                                                       std::min(cell_of(centre[f], 2), dims[2] - 1))]++)] = static_cast<int>(f);
+    }
     for (int c = 0; c < nc; ++c) {
       add_spheres();
       const Vec p = d_.V.row(c).transpose();
       int best_f = -1;
       double best = std::numeric_limits<double>::infinity();
       Eigen::Vector3d best_bary = Eigen::Vector3d::Constant(1.0 / 3);
-      // lower^2 > best decided without the square root where the squares leave no doubt (a
-      // relative margin far beyond their rounding), with it where they do: the same triangles
-      // are skipped as by lower^2 > best alone.
+      // The closest point of triangle f, unless its sphere is farther than the closest point so
+      // far (lower^2 > best, decided without the square root where the squares leave no doubt: a
+      // relative margin far beyond their rounding); among equally close triangles the first, so
+      // that the order they are tried in does not matter.
       double reach = std::numeric_limits<double>::infinity();  // sqrt(best)
-      for (size_t f = 0; f < m_.F.size(); ++f) {
+      auto consider = [&](size_t f) {
         const double d2 = (p - centre[f]).squaredNorm(), r = radius[f] + reach, r2 = r * r;
-        if (d2 > r2 * (1 + 1e-9)) continue;
+        if (d2 > r2 * (1 + 1e-9)) return;
         if (!(d2 < r2 * (1 - 1e-9))) {
           const double lower = std::max(0.0, std::sqrt(d2) - radius[f]);
-          if (lower * lower > best) continue;
+          if (lower * lower > best) return;
         }
         const auto& t = m_.F[f];
         const Eigen::Vector3d w = closest_barycentric(p, m_.V[t[0]], m_.V[t[1]], m_.V[t[2]]);
         const double dist = (w[0] * m_.V[t[0]] + w[1] * m_.V[t[1]] + w[2] * m_.V[t[2]] - p).squaredNorm();
-        if (dist < best) best = dist, best_f = static_cast<int>(f), best_bary = w, reach = std::sqrt(best);
+        if (dist < best || (dist == best && static_cast<int>(f) < best_f))
+          best = dist, best_f = static_cast<int>(f), best_bary = w, reach = std::sqrt(best);
+      };
+      const std::array<int, 3> at{cell_of(p, 0), cell_of(p, 1), cell_of(p, 2)};
+      int last_shell = 0;  // beyond it every cell of the grid has been visited
+      for (int k = 0; k < 3; ++k) last_shell = std::max({last_shell, at[k], dims[k] - 1 - at[k]});
+      for (int shell = 0; shell <= last_shell && grid_faces > 0; ++shell) {
+        // Points in cells of this shell are at least (shell - 1) h from p; their spheres' surfaces
+        // at least that minus rmax.
+        if (shell > 1 && (shell - 1) * h - rmax > reach * (1 + 1e-9)) break;
+        for (int k = std::max(0, at[2] - shell); k <= std::min(dims[2] - 1, at[2] + shell); ++k)
+          for (int j = std::max(0, at[1] - shell); j <= std::min(dims[1] - 1, at[1] + shell); ++j)
+          {
+            // On the shell's faces across y and z the whole row of cells, else its two ends.
+            const bool whole_row = std::abs(j - at[1]) == shell || std::abs(k - at[2]) == shell;
+            for (int i = std::max(0, at[0] - shell); i <= std::min(dims[0] - 1, at[0] + shell);
+                 i += whole_row || i != at[0] - shell ? 1 : 2 * shell) {
+              if (!whole_row && std::abs(i - at[0]) != shell) continue;
+              const size_t cell = cell_index(i, j, k);
+              for (int n = cell_start[cell]; n < cell_start[cell + 1]; ++n) consider(static_cast<size_t>(cell_faces[static_cast<size_t>(n)]));
+            }
+          }
       }
+      for (size_t f = grid_faces; f < m_.F.size(); ++f) consider(f);
       if (best_f < 0) throw MeshingError("surface layout: corner " + std::to_string(c) + " is not a finite point");
       const auto t = m_.F[best_f];
       const Vec q = best_bary[0] * m_.V[t[0]] + best_bary[1] * m_.V[t[1]] + best_bary[2] * m_.V[t[2]];

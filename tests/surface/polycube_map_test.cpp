@@ -80,6 +80,44 @@ TEST(PolycubeMap, SphereMapsOntoACube) {
   expect_valid_map("sphere", s, m);
 }
 
+// A latitude-longitude sphere: its poles have `segments` neighbours, past the seven half-edges the
+// layout keeps inline per vertex, so its overflow lists are used when patches are flood-filled
+// and paths traced across the poles.
+TriMesh uv_sphere(int segments, int rings) {
+  TriMesh s;
+  s.V.resize(2 + segments * (rings - 1), 3);
+  s.V.row(0) << 0, 0, 1;
+  s.V.row(1) << 0, 0, -1;
+  for (int r = 1; r < rings; ++r)
+    for (int k = 0; k < segments; ++k) {
+      const double theta = M_PI * r / rings, phi = 2 * M_PI * k / segments;
+      s.V.row(2 + (r - 1) * segments + k) << std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta);
+    }
+  auto at = [&](int r, int k) { return 2 + (r - 1) * segments + (k % segments); };
+  std::vector<Eigen::RowVector3i> faces;
+  for (int k = 0; k < segments; ++k) {
+    faces.push_back({0, at(1, k), at(1, k + 1)});
+    faces.push_back({1, at(rings - 1, k + 1), at(rings - 1, k)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      faces.push_back({at(r, k), at(r + 1, k), at(r + 1, k + 1)});
+      faces.push_back({at(r, k), at(r + 1, k + 1), at(r, k + 1)});
+    }
+  }
+  s.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) s.F.row(static_cast<Eigen::Index>(f)) = faces[f];
+  return s;
+}
+
+TEST(PolycubeMap, SphereWithPolesOfHighDegreeMapsOntoACube) {
+  const TriMesh s = uv_sphere(40, 24);
+  ASSERT_NO_THROW(validated_surface(s, "uv sphere"));
+  for (int budget : {8, 20}) {
+    const PolycubeMap m = polycube_map(s, 0, initial_map(budget));
+    expect_valid_map("uv sphere at " + std::to_string(budget), s, m);
+    EXPECT_LE(m.seed.domain.V.rows(), budget);
+  }
+}
+
 TEST(PolycubeMap, Examples) {
   for (const auto& [name, budget] : {std::pair{"lblock", 20}, std::pair{"torus", 60}}) {
     const TriMesh s = make_example(name, {48});
