@@ -4,7 +4,6 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <unordered_map>
 
@@ -119,7 +118,7 @@ PatchMapResult map_patches(const SurfaceLayout& layout, const PolycubeDomain& d,
     }
     mean /= std::max<double>(1.0, 3.0 * T.size());
     // Solves the patch with weights w(i, k) for the edge opposite corner k of triangle i; false if singular.
-    auto solve = [&](const std::function<double(size_t, int)>& w) {
+    auto solve = [&](const auto& w) {
       std::vector<Eigen::Triplet<double>> trip;
       Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(interior.size()), 3);
       for (size_t i = 0; i < T.size(); ++i)

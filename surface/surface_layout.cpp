@@ -13,7 +13,6 @@
 #include <set>
 #include <unordered_map>
 #include <tuple>
-#include <unordered_set>
 
 #include "core/error.h"
 
@@ -496,9 +495,10 @@ class Tracer {
     const int ca = d_.E(e, 0), cb = d_.E(e, 1);
     const int a = corner_vertex_[ca], b = corner_vertex_[cb];
     const std::vector<int> from = sector(e, ca), to = sector(e, cb);
-    std::unordered_set<int> targets;
+    std::vector<char>& targets = target_;  // 1 for the vertices of `to`, reset below
+    targets.resize(m_.V.size(), 0);
     for (int t : to)
-      if (!blocked_[t]) targets.insert(t);
+      if (!blocked_[t]) targets[static_cast<size_t>(t)] = 1;
     std::vector<int> best;
     double best_len = std::numeric_limits<double>::infinity();
     if (std::find(from.begin(), from.end(), b) != from.end() && std::find(to.begin(), to.end(), a) != to.end() &&
@@ -533,7 +533,7 @@ class Tracer {
       queue.pop();
       if (dv > dist[v]) continue;
       if (fv >= best_len) break;
-      if (targets.count(v)) {
+      if (targets[static_cast<size_t>(v)]) {
         const double total = dv + (m_.V[v] - m_.V[b]).norm();
         if (total < best_len) {
           best_len = total;
@@ -554,6 +554,7 @@ class Tracer {
       }
     }
     for (int v : reached) dist[static_cast<size_t>(v)] = std::numeric_limits<double>::infinity();
+    for (int t : to) targets[static_cast<size_t>(t)] = 0;
     return best;
   }
 
@@ -791,6 +792,7 @@ class Tracer {
   EdgeValues path_edges_;  // 2 e + 1 if the path of e runs from the smaller end, 2 e if not
   std::vector<double> dist_;    // shortest(): infinity but during a search
   std::vector<int> prev_, reached_, ring_;
+  std::vector<char> target_;  // shortest(): 0 but during a search
   int split_edges_ = 0, split_faces_ = 0;
   Eigen::Index traced_ = 0;  // edges traced so far
   unsigned seed_;
