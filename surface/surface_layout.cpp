@@ -13,6 +13,7 @@
 #include <set>
 #include <unordered_map>
 #include <tuple>
+#include <utility>
 
 #include "core/error.h"
 
@@ -29,14 +30,8 @@ class HalfEdges {
  public:
   void add_vertex() { at_.emplace_back(); }
   int face(int a, int b) const {
-    const Slots& s = at_[static_cast<size_t>(a)];
-    const int inline_count = std::min(s.n, kInline);
-    for (int i = 0; i < inline_count; ++i)
-      if (s.slot[i].to == b) return s.slot[i].face;
-    if (s.n > kInline)
-      for (const Slot& x : overflow_[static_cast<size_t>(s.more)])
-        if (x.to == b) return x.face;
-    return -1;
+    const Slot* x = find(a, b);
+    return x ? x->face : -1;
   }
   // Half-edge (a, b) of face f: added, or its face replaced.
   void set(int a, int b, int f) {
@@ -72,16 +67,17 @@ class HalfEdges {
     Slot slot[kInline];
     int n = 0, more = -1;  // half-edges, index in overflow_ of those beyond kInline
   };
-  Slot* find(int a, int b) {
-    Slots& s = at_[static_cast<size_t>(a)];
+  const Slot* find(int a, int b) const {
+    const Slots& s = at_[static_cast<size_t>(a)];
     const int inline_count = std::min(s.n, kInline);
     for (int i = 0; i < inline_count; ++i)
       if (s.slot[i].to == b) return &s.slot[i];
     if (s.n > kInline)
-      for (Slot& x : overflow_[static_cast<size_t>(s.more)])
+      for (const Slot& x : overflow_[static_cast<size_t>(s.more)])
         if (x.to == b) return &x;
     return nullptr;
   }
+  Slot* find(int a, int b) { return const_cast<Slot*>(std::as_const(*this).find(a, b)); }
   std::vector<Slots> at_;
   std::vector<std::vector<Slot>> overflow_;
 };
@@ -295,16 +291,16 @@ class Tracer {
     auto cell_of = [&](const Vec& x, int k) { return static_cast<int>(std::floor((x[k] - lo[k]) / h)); };
     std::vector<int> cell_start(static_cast<size_t>(dims[0]) * dims[1] * dims[2] + 1, 0), cell_faces(grid_faces);
     auto cell_index = [&](int i, int j, int k) { return (static_cast<size_t>(k) * dims[1] + j) * dims[0] + i; };
-    for (size_t f = 0; f < grid_faces; ++f)
-      ++cell_start[cell_index(std::min(cell_of(centre[f], 0), dims[0] - 1), std::min(cell_of(centre[f], 1), dims[1] - 1),
-                              std::min(cell_of(centre[f], 2), dims[2] - 1)) + 1];
+    std::vector<size_t> face_cell(grid_faces);
+    for (size_t f = 0; f < grid_faces; ++f) {
+      face_cell[f] = cell_index(std::min(cell_of(centre[f], 0), dims[0] - 1), std::min(cell_of(centre[f], 1), dims[1] - 1),
+                                std::min(cell_of(centre[f], 2), dims[2] - 1));
+      ++cell_start[face_cell[f] + 1];
+    }
     std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
     {
       std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
-      for (size_t f = 0; f < grid_faces; ++f)
-        cell_faces[static_cast<size_t>(fill[cell_index(std::min(cell_of(centre[f], 0), dims[0] - 1),
-                                                       std::min(cell_of(centre[f], 1), dims[1] - 1),
-                                                       std::min(cell_of(centre[f], 2), dims[2] - 1))]++)] = static_cast<int>(f);
+      for (size_t f = 0; f < grid_faces; ++f) cell_faces[static_cast<size_t>(fill[face_cell[f]]++)] = static_cast<int>(f);
     }
     for (int c = 0; c < nc; ++c) {
       add_spheres();
@@ -338,15 +334,15 @@ class Tracer {
         // at least that minus rmax.
         if (shell > 1 && (shell - 1) * h - rmax > reach * (1 + 1e-9)) break;
         for (int k = std::max(0, at[2] - shell); k <= std::min(dims[2] - 1, at[2] + shell); ++k)
-          for (int j = std::max(0, at[1] - shell); j <= std::min(dims[1] - 1, at[1] + shell); ++j)
-          {
-            // On the shell's faces across y and z the whole row of cells, else its two ends.
+          for (int j = std::max(0, at[1] - shell); j <= std::min(dims[1] - 1, at[1] + shell); ++j) {
+            // On the shell's sides across y and z the whole row of cells, else its two ends.
             const bool whole_row = std::abs(j - at[1]) == shell || std::abs(k - at[2]) == shell;
             for (int i = std::max(0, at[0] - shell); i <= std::min(dims[0] - 1, at[0] + shell);
                  i += whole_row || i != at[0] - shell ? 1 : 2 * shell) {
               if (!whole_row && std::abs(i - at[0]) != shell) continue;
               const size_t cell = cell_index(i, j, k);
-              for (int n = cell_start[cell]; n < cell_start[cell + 1]; ++n) consider(static_cast<size_t>(cell_faces[static_cast<size_t>(n)]));
+              for (int n = cell_start[cell]; n < cell_start[cell + 1]; ++n)
+                consider(static_cast<size_t>(cell_faces[static_cast<size_t>(n)]));
             }
           }
       }
