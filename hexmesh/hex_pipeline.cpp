@@ -172,7 +172,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     r.seconds_sliding = seconds_since(t_slide);
   }
   // Hexes still inverted behind boundary quads folded on the surface, which the coverage rule held:
-  // the quads around them are unfolded once more without that rule, the interior follows, and the
+  // the quads around them are unfolded once more with a looser rule, the interior follows, and the
   // result is kept only if fewer hexes stay inverted.
   const auto t_last = std::chrono::steady_clock::now();
   for (int round = 0; round < opt.last_unfoldings && opt.quad_untangling.rounds > 0; ++round) {
@@ -188,7 +188,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     if (inverted == 0) break;
     const Eigen::MatrixX3d kept = r.hexes.hex.V;
     QuadUntanglingOptions last = opt.quad_untangling;
-    last.cover = 0;
+    last.cover = opt.last_unfolding_cover;
     const QuadUntangling q = untangle_boundary_quads(r.hexes.hex, roles, surface, last, &seeds);
     carry_inner(kept);
     untangle_hexes(r.hexes.hex, roles, follow);

@@ -42,10 +42,16 @@ struct HexPipelineOptions {
   /// Boundary quad corners folded on the surface unfolded, on the map's boundary and again after the
   /// quad smoothing (rounds 0: not; nor when the quad smoothing is off).
   QuadUntanglingOptions quad_untangling;
-  /// At the end, hexes still inverted: the boundary quads around them unfolded without the
-  /// coverage rule and the interior untangled after them, kept if fewer hexes stay inverted; at
-  /// most this many times while it is kept.
+  /// At the end, hexes still inverted: the boundary quads around them unfolded with a looser
+  /// coverage rule (last_unfolding_cover) and the interior untangled after them, kept if fewer
+  /// hexes stay inverted; at most this many times while it is kept.
   int last_unfoldings = 3;
+  /// QuadUntanglingOptions::cover of the last unfoldings (mean boundary edge lengths a surface
+  /// vertex may end farther from the quads; 0: no rule). Livesu's bunny boundary at --cells 27542
+  /// (33,976 hexes): with 0, 1 inverted, min -0.080, mean 0.830, Hausdorff 0.0394 of the diagonal;
+  /// with 1, 1 inverted, min -0.063, mean 0.830, Hausdorff 0.0251 (as before the last unfoldings
+  /// existed). The meshes of bench/hex.md at 10,000 cells come out the same with either.
+  double last_unfolding_cover = 1.0;
   int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
   int put_back_passes = 3;  ///< each followed by untangle_hexes()
   int smoothing_sweeps = 30;
