@@ -67,11 +67,17 @@ void write_surface_stage(const std::string& dir, const PolycubeMap& m) {
 
 nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
   const auto& d = m.seed.domain;
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const SeedCandidate& c : m.seed_candidates)
+    candidates.push_back({{"voxel_cells", c.cells}, {"corners", c.corners}, {"volume_error", c.volume_error},
+                          {"angle_distortion", c.angle_distortion}, {"area_distortion", c.area_distortion},
+                          {"chosen", c.chosen}});
   return {{"corner_budget", corner_budget}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"edges", d.E.rows()},
           {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"corners_before_simplification", m.seed.corners_before},
-          {"planes_removed", m.seed.planes_removed}, {"volume_error", m.seed.volume_error},
+          {"staircase_moves", m.seed.staircase_moves}, {"planes_removed", m.seed.planes_removed},
+          {"volume_error", m.seed.volume_error},
           {"frame", m.seed.frame.R.isIdentity() ? "input axes" : "principal axes"},
-          {"seeds_tried", m.seeds_tried}, {"rejected_seeds", m.rejected_seeds}};
+          {"seeds_tried", m.seeds_tried}, {"seed_candidates", candidates}, {"rejected_seeds", m.rejected_seeds}};
 }
 
 nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {

@@ -3,6 +3,7 @@ add_library(polyhex_surface
   voxel_set.cpp
   polycube_domain.cpp
   polycube_seed.cpp
+  staircase_simplification.cpp
   surface_layout.cpp
   patch_map.cpp
   map_energy.cpp

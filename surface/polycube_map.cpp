@@ -1,6 +1,8 @@
 #include "polycube_map.h"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -13,57 +15,128 @@ bool valid(const SurfaceLayout& layout, const PolycubeDomain& d, const Eigen::Ma
   return flipped_triangles(layout, d, U) == 0 && degenerate_images(layout.mesh.F, U) == 0;
 }
 
+// The distortion of map U of `layout` (normalized frame) as the contract defines it: the input
+// surface in input coordinates onto the domain at the input's centre and scale.
+Distortion output_distortion(const TriMesh& surface, const Frame& frame, const SurfaceLayout& layout,
+                             const Eigen::MatrixX3d& U) {
+  TriMesh s{frame.to_world(layout.mesh.V), layout.mesh.F};
+  s.V.topRows(surface.V.rows()) = surface.V;
+  return map_distortion(s, Eigen::MatrixX3d((U * frame.scale).rowwise() + frame.center.transpose()));
+}
+
 }  // namespace
 
 PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOptions& opt) {
   PolycubeMap out;
-  auto t = std::chrono::steady_clock::now();
   PolycubeSeedOptions seed_opt;
   seed_opt.corner_budget = opt.corner_budget;
   seed_opt.align = opt.align;
   seed_opt.exceed_budget = opt.exceed_budget;
-  // The layout of a coarse polycube can fail where a corner projects across a thin part (the
-  // livesu2015 dragon, genus 1: traced at budgets 40 and 70, not at 50, 60, 80); another grid
-  // gives other corners.
-  PolycubeDomain domain;
-  PatchMapResult maps;
-  TriMesh local;
+  const auto field_start = std::chrono::steady_clock::now();
+  const SeedField field = seed_field(surface, seed_opt);
+  out.seconds_domain += seconds_since(field_start);
+  // A seed traced and mapped; throws MeshingError where the layout fails or the first maps flip or
+  // crush a triangle.
+  struct Trial {
+    PolycubeSeed seed;
+    SurfaceLayout layout;
+    PatchMapResult maps;
+    Distortion distortion;
+    bool over_budget = false;
+  };
+  auto trial = [&](PolycubeSeed seed) {
+    Trial tr;
+    tr.seed = std::move(seed);
+    tr.over_budget = tr.seed.domain.V.rows() > opt.corner_budget;
+    auto t0 = std::chrono::steady_clock::now();
+    tr.layout = trace_layout(field.local, tr.seed.domain);
+    out.seconds_layout += seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    tr.maps = map_patches(tr.layout, tr.seed.domain);
+    out.seconds_map += seconds_since(t0);
+    const int flipped = flipped_triangles(tr.layout, tr.seed.domain, tr.maps.U),
+              crushed = degenerate_images(tr.layout.mesh.F, tr.maps.U);
+    if (flipped != 0 || crushed != 0)
+      throw MeshingError("polycube map: " + std::to_string(flipped) + " flipped and " + std::to_string(crushed) +
+                         " crushed triangles (harmonic crowding in a patch that is too small for its part of the "
+                         "surface; a larger --corners budget may help)");
+    tr.distortion = output_distortion(surface, tr.seed.frame, tr.layout, tr.maps.U);
+    return tr;
+  };
+  auto seed_with = [&](const PolycubeSeedOptions& so) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PolycubeSeed seed = seed_polycube(field, genus, so);
+    out.seconds_domain += seconds_since(t0);
+    ++out.seeds_tried;
+    return seed;
+  };
+  auto describe = [&](const Trial& tr) {
+    SeedCandidate c;
+    c.cells = tr.seed.cells;
+    c.corners = static_cast<int>(tr.seed.domain.V.rows());
+    c.volume_error = tr.seed.volume_error;
+    c.angle_distortion = tr.distortion.angle;
+    c.area_distortion = tr.distortion.area;
+    return c;
+  };
+  // First the default rule's seed. The layout of a coarse polycube can fail where a corner
+  // projects across a thin part (the livesu2015 dragon, genus 1: traced at budgets 40 and 70, not
+  // at 50, 60, 80); another grid gives other corners.
+  std::optional<Trial> best;
   for (;;) {
-    t = std::chrono::steady_clock::now();
+    PolycubeSeed seed;
     try {
-      out.seed = seed_polycube(surface, genus, seed_opt);
+      seed = seed_with(seed_opt);
     } catch (const MeshingError&) {
       if (out.rejected_seeds.empty()) throw;
       break;  // no other grid: report why the first seed failed
     }
-    ++out.seeds_tried;
-    out.seconds_domain += seconds_since(t);
-    t = std::chrono::steady_clock::now();
-    const Frame& frame = out.seed.frame;
-    local = TriMesh{frame.to_local(surface.V), surface.F};
-    domain = out.seed.domain;
+    const int cells = seed.cells;
     try {
-      out.layout = trace_layout(local, domain);
-      out.seconds_layout += seconds_since(t);
-      t = std::chrono::steady_clock::now();
-      maps = map_patches(out.layout, domain);
-      out.seconds_map += seconds_since(t);
-      const int flipped = flipped_triangles(out.layout, domain, maps.U), crushed = degenerate_images(out.layout.mesh.F, maps.U);
-      if (flipped == 0 && crushed == 0) break;
-      throw MeshingError("polycube map: " + std::to_string(flipped) + " flipped and " + std::to_string(crushed) +
-                         " crushed triangles (harmonic crowding in a patch that is too small for its part of the "
-                         "surface; a larger --corners budget may help)");
+      best = trial(std::move(seed));
+      break;
     } catch (const MeshingError& e) {
-      out.rejected_seeds.push_back("grid of " + std::to_string(out.seed.cells) + " cells: " + e.what());
+      out.rejected_seeds.push_back("grid of " + std::to_string(cells) + " cells: " + e.what());
     }
     if (out.seeds_tried >= opt.seed_attempts) break;
-    seed_opt.excluded_cells.push_back(out.seed.cells);
+    seed_opt.excluded_cells.push_back(cells);
   }
-  if (out.rejected_seeds.size() == static_cast<size_t>(out.seeds_tried)) {
+  if (!best) {
     std::string why = out.rejected_seeds.front();
     if (out.seeds_tried > 1) why += " (and " + std::to_string(out.seeds_tried - 1) + " other voxel grids failed)";
     throw MeshingError(why);
   }
+  // Where no uniform grid fits the budget, finer grids simplified as well: the coarsest grid that
+  // keeps a small hole leaves the hole one cell wide (rockerarm: 12 cells, and 1,759 image tets of
+  // its volume map stayed inverted; from 20 cells none). Keep the seed whose first map has the lowest angle +
+  // area distortion, within the budget first.
+  std::vector<SeedCandidate> candidates{describe(*best)};
+  std::vector<int> seen{best->seed.cells};
+  const bool simplified = best->seed.corners_before > opt.corner_budget;
+  for (int n : opt.seed_starts) {
+    if (!simplified || n <= candidates.front().cells) continue;
+    PolycubeSeedOptions so = seed_opt;
+    so.excluded_cells.clear();
+    so.start_cells = n;
+    try {
+      PolycubeSeed seed = seed_with(so);
+      if (std::find(seen.begin(), seen.end(), seed.cells) != seen.end()) continue;
+      seen.push_back(seed.cells);
+      Trial tr = trial(std::move(seed));
+      candidates.push_back(describe(tr));
+      auto key = [](const Trial& t) { return std::make_pair(t.over_budget, t.distortion.angle + t.distortion.area); };
+      if (key(tr) < key(*best)) best = std::move(tr);
+    } catch (const MeshingError& e) {
+      out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells simplified: " + e.what());
+    }
+  }
+  for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells;
+  out.seed_candidates = std::move(candidates);
+  out.seed = std::move(best->seed);
+  out.layout = std::move(best->layout);
+  PolycubeDomain domain = out.seed.domain;
+  PatchMapResult maps = std::move(best->maps);
+  const TriMesh& local = field.local;
   const Frame& frame = out.seed.frame;
 
   // Output coordinates: the domain keeps the input's centre and scale but stays axis-aligned, so
@@ -72,9 +145,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     return Eigen::MatrixX3d((X * frame.scale).rowwise() + frame.center.transpose());
   };
   auto distortion = [&](const SurfaceLayout& layout, const Eigen::MatrixX3d& U) {
-    TriMesh s{frame.to_world(layout.mesh.V), layout.mesh.F};
-    s.V.topRows(surface.V.rows()) = surface.V;
-    return map_distortion(s, to_output(U));
+    return output_distortion(surface, frame, layout, U);
   };
 
   // Algorithm 1: alternate domain and corner optimization while the energy falls and the domain moves.

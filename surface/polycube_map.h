@@ -28,13 +28,27 @@ struct PolycubeMapOptions {
   /// Voxel grids to seed from at most: when the layout of a seed cannot be traced, or its first
   /// patch maps flip or crush a triangle, the next grid that fits the budget is tried.
   int seed_attempts = 4;
+  /// Where the seed had to be simplified to meet the budget (no uniform grid fits it), these
+  /// finer uniform grids (cells along the longest side) are seeded from and simplified too; the
+  /// seed whose first map has the lowest angle + area distortion is kept. Empty: the first seed.
+  std::vector<int> seed_starts = {12, 16, 20, 24};
   CornerOptimizationOptions corners;
+};
+
+/// A seed of polycube_map() with its first map's distortion.
+struct SeedCandidate {
+  int cells = 0;  ///< the uniform grid it started from
+  int corners = 0;
+  double volume_error = 0;
+  double angle_distortion = 0, area_distortion = 0;
+  bool chosen = false;
 };
 
 struct PolycubeMap {
   PolycubeSeed seed;       ///< the initial domain in the normalized frame (its connectivity is the final one's)
   int seeds_tried = 0;     ///< voxel grids seeded from, this one included (PolycubeMapOptions::seed_attempts)
-  std::vector<std::string> rejected_seeds;  ///< why each earlier seed failed
+  std::vector<std::string> rejected_seeds;  ///< why each seed that failed did
+  std::vector<SeedCandidate> seed_candidates;  ///< the seeds traced and mapped, the chosen one marked
   SurfaceLayout layout;    ///< the layout on the normalized surface
   TriMesh surface;         ///< the layout's mesh in input coordinates: input vertices first, unmoved
   Eigen::MatrixX3d domain_V;  ///< the final domain's corners in output coordinates (axis-aligned; input scale and centre)

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "surface/level_set.h"
+#include "surface/staircase_simplification.h"
 
 namespace polyhex {
 
@@ -171,6 +172,25 @@ class PlaneSimplifier {
   std::array<std::vector<int>, 3> kept_;
 };
 
+// Cells of `fine` whose occupancy differs from that of the cell of `coarse` containing their centre
+// (coarse: fine with some lattice planes removed).
+long long mismatch(const VoxelSet& fine, const VoxelSet& coarse) {
+  std::array<std::vector<int>, 3> to_coarse;
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i < fine.dims[a]; ++i) {
+      const double centre = 0.5 * (fine.planes[a][i] + fine.planes[a][i + 1]);
+      const auto& p = coarse.planes[a];
+      to_coarse[a].push_back(std::clamp(static_cast<int>(std::upper_bound(p.begin(), p.end(), centre) - p.begin()) - 1, 0,
+                                        coarse.dims[a] - 1));
+    }
+  long long m = 0;
+  for (int k = 0; k < fine.dims.z(); ++k)
+    for (int j = 0; j < fine.dims.y(); ++j)
+      for (int i = 0; i < fine.dims.x(); ++i)
+        m += fine.at(i, j, k) != coarse.at(to_coarse[0][i], to_coarse[1][j], to_coarse[2][k]);
+  return m;
+}
+
 // The repaired voxel set at n cells along the longest side, if it has the genus as one 2-manifold.
 std::optional<VoxelSet> topological_voxels(const LevelSet& distance, const Eigen::AlignedBox3d& box, int n, int genus) {
   VoxelSet v = voxelize(distance, box, 1.0 / n);
@@ -181,49 +201,86 @@ std::optional<VoxelSet> topological_voxels(const LevelSet& distance, const Eigen
 
 }  // namespace
 
-PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeedOptions& opt) {
-  PolycubeSeed seed;
-  seed.frame = normalizing_frame(surface, opt.align);
-  const TriMesh local{seed.frame.to_local(surface.V), surface.F};
-  // One signed distance field, finer than every grid tried, sampled at each grid's cell centres.
-  const LevelSet distance = LevelSet::from_surface(local, 0.5 / opt.max_cells);
+SeedField seed_field(const TriMesh& surface, const PolycubeSeedOptions& opt) {
+  const Frame frame = normalizing_frame(surface, opt.align);
+  TriMesh local{frame.to_local(surface.V), surface.F};
   const Eigen::AlignedBox3d box(local.V.colwise().minCoeff().transpose(), local.V.colwise().maxCoeff().transpose());
+  // One signed distance field, finer than every grid tried, sampled at each grid's cell centres.
+  LevelSet distance = LevelSet::from_surface(local, 0.5 / opt.max_cells);
+  return SeedField{frame, std::move(local), std::move(distance), box};
+}
 
-  // The finest uniform grid that keeps the topology and fits the budget; else the coarsest that
-  // keeps the topology, to simplify.
+PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeedOptions& opt) {
+  return seed_polycube(seed_field(surface, opt), genus, opt);
+}
+
+PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeedOptions& opt) {
+  PolycubeSeed seed;
+  seed.frame = field.frame;
+  const LevelSet& distance = field.distance;
+  const Eigen::AlignedBox3d& box = field.box;
+
+  // The grid asked for; else the finest uniform grid that keeps the topology and fits the budget;
+  // else the coarsest that keeps the topology, to simplify.
   std::optional<VoxelSet> fitting, coarsest;
   int fitting_n = 0, coarsest_n = 0, over = 0;
-  for (int n = 2; n <= opt.max_cells && over < 3; ++n) {
-    if (std::find(opt.excluded_cells.begin(), opt.excluded_cells.end(), n) != opt.excluded_cells.end()) continue;
-    auto v = topological_voxels(distance, box, n, genus);
-    if (!v) continue;
-    const int corners = static_cast<int>(polycube_domain(*v).V.rows());
-    if (!coarsest) {
-      coarsest = v;
-      coarsest_n = n;
-      seed.corners_before = corners;
-    }
-    if (corners <= opt.corner_budget) {
-      fitting = std::move(v);
+  if (opt.start_cells > 0) {
+    for (int n = std::max(opt.start_cells, 2); n <= opt.max_cells && !fitting; ++n) {
+      fitting = topological_voxels(distance, box, n, genus);
       fitting_n = n;
-      over = 0;
-    } else if (fitting || !opt.simplify) {
-      ++over;
-    } else {
-      break;  // the coarsest topological grid is over budget: simplify it
     }
+    if (!fitting)
+      throw MeshingError("polycube: no voxel grid from " + std::to_string(opt.start_cells) + " to " +
+                         std::to_string(opt.max_cells) + " cells keeps genus " + std::to_string(genus) +
+                         " as one closed 2-manifold");
+  } else {
+    for (int n = 2; n <= opt.max_cells && over < 3; ++n) {
+      if (std::find(opt.excluded_cells.begin(), opt.excluded_cells.end(), n) != opt.excluded_cells.end()) continue;
+      auto v = topological_voxels(distance, box, n, genus);
+      if (!v) continue;
+      const int corners = static_cast<int>(polycube_domain(*v).V.rows());
+      if (!coarsest) {
+        coarsest = v;
+        coarsest_n = n;
+        seed.corners_before = corners;
+      }
+      if (corners <= opt.corner_budget) {
+        fitting = std::move(v);
+        fitting_n = n;
+        over = 0;
+      } else if (fitting || !opt.simplify) {
+        ++over;
+      } else {
+        break;  // the coarsest topological grid is over budget: simplify it
+      }
+    }
+    if (!coarsest)
+      throw MeshingError("polycube: no voxel grid up to " + std::to_string(opt.max_cells) +
+                         " cells keeps genus " + std::to_string(genus) + " as one closed 2-manifold");
   }
-  if (!coarsest)
-    throw MeshingError("polycube: no voxel grid up to " + std::to_string(opt.max_cells) +
-                       " cells keeps genus " + std::to_string(genus) + " as one closed 2-manifold");
   const VoxelSet& reference = fitting ? *fitting : *coarsest;
   seed.cells = fitting ? fitting_n : coarsest_n;
   PlaneSimplifier simplifier(reference, genus);
   auto start = simplifier.evaluate(simplifier.kept());
   if (!start) throw MeshingError("polycube: internal error, the reference voxel set lost its genus");
   if (fitting) seed.corners_before = static_cast<int>(start->domain.V.rows());
-  auto result = opt.simplify ? simplifier.simplify(std::move(*start), opt.corner_budget, &seed.planes_removed)
-                             : std::move(*start);
+  PlaneSimplifier::State result = std::move(*start);
+  if (opt.simplify && result.domain.V.rows() > opt.corner_budget) {
+    // Local moves first; lattice planes only if they cannot meet the budget.
+    StaircaseOptions local_opt;
+    local_opt.corner_budget = opt.corner_budget;
+    const StaircaseResult r = simplify_staircases(result.voxels, reference, genus, local_opt);
+    seed.staircase_moves = r.moves;
+    result.domain = polycube_domain(result.voxels);
+    result.mismatch = r.mismatch;
+  }
+  if (opt.simplify && result.domain.V.rows() > opt.corner_budget) {
+    PlaneSimplifier planes(result.voxels, genus);
+    auto s = planes.evaluate(planes.kept());
+    if (!s) throw MeshingError("polycube: internal error, the simplified voxel set lost its genus");
+    result = planes.simplify(std::move(*s), opt.corner_budget, &seed.planes_removed);
+    result.mismatch = mismatch(reference, result.voxels);
+  }
   if (result.domain.V.rows() > opt.corner_budget && !opt.exceed_budget)
     throw MeshingError("polycube: no polycube of genus " + std::to_string(genus) + " within " +
                        std::to_string(opt.corner_budget) + " corners was found; the smallest has " +

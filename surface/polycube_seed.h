@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "surface/level_set.h"
 #include "surface/polycube_domain.h"
 #include "surface/voxel_set.h"
 
@@ -48,6 +49,10 @@ struct PolycubeSeedOptions {
   /// Uniform grids (cells along the longest side) not to start from: polycube_map() excludes the
   /// grid of a seed whose layout could not be traced and seeds again.
   std::vector<int> excluded_cells;
+  /// > 0: start from the uniform grid of this many cells along the longest side (or the next
+  /// finer one that keeps the genus as one 2-manifold) and simplify it to the budget, instead of
+  /// the finest grid that fits the budget as it is.
+  int start_cells = 0;
 };
 
 struct PolycubeSeed {
@@ -56,14 +61,28 @@ struct PolycubeSeed {
   PolycubeDomain domain;
   int cells = 0;           ///< the uniform grid it started from, cells along the longest side
   int corners_before = 0;  ///< corners of that grid's polycube, before simplification
-  int planes_removed = 0;
+  int staircase_moves = 0;  ///< local moves of simplify_staircases()
+  int planes_removed = 0;   ///< lattice planes removed after them, where they could not meet the budget
   double volume_error = 0; ///< volume of (polycube xor voxelized surface) / volume of the voxelized surface
 };
+
+/// What every seed of one surface shares: the normalizing frame, the surface in it and its signed
+/// distance field, finer than every grid tried (the costly part).
+struct SeedField {
+  Frame frame;
+  TriMesh local;  ///< the surface in the frame
+  LevelSet distance;
+  Eigen::AlignedBox3d box;  ///< of `local`
+};
+/// Uses opt.align and opt.max_cells.
+SeedField seed_field(const TriMesh& surface, const PolycubeSeedOptions& opt = {});
 
 /// @param genus  the genus the polycube must have (the surface's)
 /// @throws MeshingError when no grid up to max_cells keeps the genus as one closed 2-manifold, or
 ///         when the budget cannot be met and !opt.exceed_budget (the message gives the smallest
 ///         corner count reached).
 PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeedOptions& opt = {});
+/// The same from a field made by seed_field() with the same align and max_cells.
+PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeedOptions& opt = {});
 
 }  // namespace polyhex

@@ -166,6 +166,32 @@ TEST(PolycubeMap, RealMeshesAtBudgets) {
   EXPECT_GE(maps, 26);  // measured: all 21 genus-0 cases, kitten, rockerarm and two-torus at 60, 3holes and fertility at their smallest
 }
 
+// Where no uniform grid fits the budget, finer grids are simplified too and the seed whose first
+// map distorts least is kept: rockerarm at 60 corners (the coarsest grid keeping its hole has 12
+// cells and 216 corners).
+TEST(PolycubeMap, FinerSeedsCompeteWhereTheBudgetForcesSimplification) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("rockerarm.obj"));
+  const PolycubeMap m = polycube_map(s, 1, initial_map(60));
+  expect_valid_map("rockerarm at 60", s, m);
+  ASSERT_GE(m.seed_candidates.size(), 2u);
+  int chosen = 0;
+  for (const SeedCandidate& c : m.seed_candidates) {
+    EXPECT_LE(c.corners, 60);
+    chosen += c.chosen;
+    if (c.chosen) {
+      EXPECT_EQ(c.cells, m.seed.cells);
+      EXPECT_EQ(c.angle_distortion, m.initial.angle);
+      EXPECT_EQ(c.area_distortion, m.initial.area);
+    }
+  }
+  EXPECT_EQ(chosen, 1);
+  for (const SeedCandidate& c : m.seed_candidates)
+    EXPECT_GE(c.angle_distortion + c.area_distortion, m.initial.angle + m.initial.area) << c.cells << " cells";
+  EXPECT_GT(m.seed.cells, m.seed_candidates.front().cells);  // measured: 20 cells, not 12
+  EXPECT_EQ(m.seed.domain.genus, 1);
+}
+
 // Holdouts: the boundaries of the livesu2015 hex meshes, which the seeds were not tuned on. The
 // dragon (genus 1) failed in the layout at 50, 60 and 80 corners before the paths were checked
 // against the domain's cuts.
