@@ -106,15 +106,26 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     if (out.seeds_tried > 1) why += " (and " + std::to_string(out.seeds_tried - 1) + " other voxel grids failed)";
     throw MeshingError(why);
   }
-  // Where no uniform grid fits the budget, finer grids simplified as well: the coarsest grid that
-  // keeps a small hole leaves the hole one cell wide (rockerarm: 12 cells, and 1,759 image tets of
-  // its volume map stayed inverted; from 20 cells none). Keep the seed whose first map has the lowest angle +
-  // area distortion, within the budget first.
+  // Then finer grids simplified to the budget by local moves, more of them where no uniform grid
+  // fits it: a voxel polycube of few cells fits the budget as it is but stays far from the surface
+  // (goathead: 6 cells along its longest side; from 12 cells its hex mesh's Hausdorff distance
+  // 8.7% -> 5.5% of the diagonal and mean scaled Jacobian 0.829 -> 0.860), and the coarsest grid
+  // that keeps a small hole leaves the hole one cell wide (rockerarm: 12 cells, and 1,759 image
+  // tets of its volume map stayed inverted; from 20 cells none). Keep the seed whose first map has
+  // the lowest angle + area distortion, within the budget first.
+  // Within the budget first, then by angle + area distortion, lower than `factor` times b's.
+  auto better = [](const Trial& a, const Trial& b, double factor) {
+    if (a.over_budget != b.over_budget) return b.over_budget;
+    return a.distortion.angle + a.distortion.area < factor * (b.distortion.angle + b.distortion.area);
+  };
+  std::optional<Trial> finer;
   std::vector<SeedCandidate> candidates{describe(*best)};
   std::vector<int> seen{best->seed.cells};
-  const bool simplified = best->seed.corners_before > opt.corner_budget;
-  for (int n : opt.seed_starts) {
-    if (!simplified || n <= candidates.front().cells) continue;
+  std::vector<int> starts = opt.seed_starts;
+  if (best->seed.corners_before > opt.corner_budget)
+    starts.insert(starts.end(), opt.simplified_seed_starts.begin(), opt.simplified_seed_starts.end());
+  for (int n : starts) {
+    if (n <= candidates.front().cells) continue;
     PolycubeSeedOptions so = seed_opt;
     so.excluded_cells.clear();
     so.start_cells = n;
@@ -124,12 +135,14 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
       seen.push_back(seed.cells);
       Trial tr = trial(std::move(seed));
       candidates.push_back(describe(tr));
-      auto key = [](const Trial& t) { return std::make_pair(t.over_budget, t.distortion.angle + t.distortion.area); };
-      if (key(tr) < key(*best)) best = std::move(tr);
+      if (!finer || better(tr, *finer, 1.0)) finer = std::move(tr);
     } catch (const MeshingError& e) {
       out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells simplified: " + e.what());
     }
   }
+  // The first seed gives way only to a finer one 2% better: differences below that are noise (a
+  // sphere's cubes from 3 and 12 cells: 2.029 and 2.033, the first one's hexes better).
+  if (finer && better(*finer, *best, 0.98)) best = std::move(finer);
   for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells;
   out.seed_candidates = std::move(candidates);
   out.seed = std::move(best->seed);

@@ -28,10 +28,12 @@ struct PolycubeMapOptions {
   /// Voxel grids to seed from at most: when the layout of a seed cannot be traced, or its first
   /// patch maps flip or crush a triangle, the next grid that fits the budget is tried.
   int seed_attempts = 4;
-  /// Where the seed had to be simplified to meet the budget (no uniform grid fits it), these
-  /// finer uniform grids (cells along the longest side) are seeded from and simplified too; the
-  /// seed whose first map has the lowest angle + area distortion is kept. Empty: the first seed.
-  std::vector<int> seed_starts = {12, 16, 20, 24};
+  /// Uniform grids (cells along the longest side) also seeded from, finer than the first seed's,
+  /// each simplified to the budget (simplify_staircases, then lattice planes); the seed whose first
+  /// map has the lowest angle + area distortion is kept. Empty: the first seed only.
+  std::vector<int> seed_starts = {12, 16};
+  /// Tried as well where the first seed had to be simplified (no uniform grid fits the budget).
+  std::vector<int> simplified_seed_starts = {20, 24};
   CornerOptimizationOptions corners;
 };
 
