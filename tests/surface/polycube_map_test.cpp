@@ -208,6 +208,34 @@ TEST(PolycubeMap, DragonOfLivesu2015AtBudgets) {
   }
 }
 
+// Holdouts: every boundary of the livesu2015 hex meshes maps at 60 corners, or is refused naming a
+// larger budget at which it maps (block 86, dancingchildren 272 at 0262e7e).
+TEST(PolycubeMap, Livesu2015BoundariesMapOrNameABudgetThatMaps) {
+  POLYHEX_REQUIRE_SHARED();
+  const std::pair<const char*, int> meshes[] = {{"armadillo", 0}, {"block", 3},           {"bunny", 0}, {"bust", 0},
+                                                {"cap", 0},       {"dancingchildren", 8}, {"dragon", 1}};
+  for (const auto& [name, genus] : meshes) {
+    const std::string path = test::shared_dir() + "/peers/livesu2015/" + name + "-boundary.off";
+    if (!std::ifstream(path)) GTEST_SKIP() << path << " missing";
+    const TriMesh s = read_surface(path);
+    int budget = 60;
+    PolycubeMap m;
+    try {
+      m = polycube_map(s, genus, initial_map(budget));
+    } catch (const MeshingError& e) {
+      const std::string msg = e.what();
+      const auto at = msg.find("the smallest has ");
+      ASSERT_NE(at, std::string::npos) << name << ": " << msg;
+      budget = std::stoi(msg.substr(at + 17));
+      EXPECT_GT(budget, 60) << msg;
+      m = polycube_map(s, genus, initial_map(budget));
+    }
+    expect_valid_map(std::string(name) + " at " + std::to_string(budget), s, m);
+    EXPECT_EQ(m.seed.domain.genus, genus);
+    EXPECT_LE(m.seed.domain.V.rows(), budget);
+  }
+}
+
 // Algorithm 1: every accepted step lowers the energy, neither distortion rises, the angle
 // distortion falls, and every invariant of the initial map still holds.
 TEST(PolycubeMap, OptimizationLowersEnergyAndDistortionAndKeepsTheMapValid) {
