@@ -105,7 +105,9 @@ nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {
             {"seconds_per_evaluation", c.seconds_per_evaluation},
             {"seconds_from_scratch_map", c.seconds_from_scratch}}},
           {"vertices", m.surface.V.rows()},
-          {"added_vertices", m.surface.V.rows() - input_vertices}};
+          {"added_vertices", m.surface.V.rows() - input_vertices},
+          {"split_edges", m.layout.split_edges},
+          {"split_faces", m.layout.split_faces}};
 }
 
 }  // namespace polyhex::app
