@@ -269,9 +269,9 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
     // Local moves first; lattice planes only if they cannot meet the budget.
     StaircaseOptions local_opt;
     local_opt.corner_budget = opt.corner_budget;
-    const StaircaseResult r = simplify_staircases(result.voxels, reference, genus, local_opt);
+    StaircaseResult r = simplify_staircases(result.voxels, reference, genus, local_opt);
     seed.staircase_moves = r.moves;
-    result.domain = polycube_domain(result.voxels);
+    result.domain = std::move(r.domain);
     result.mismatch = r.mismatch;
   }
   if (opt.simplify && result.domain.V.rows() > opt.corner_budget) {

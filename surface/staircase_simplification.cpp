@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "core/error.h"
-#include "surface/polycube_domain.h"
 
 namespace polyhex {
 namespace {
@@ -216,8 +215,15 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
   };
   int geometric = geometric_corners(voxels);
   long long count = voxels.count();
-  result.corners = geometric <= opt.corner_budget ? static_cast<int>(polycube_domain(voxels).V.rows())
-                                                  : std::numeric_limits<int>::max();
+  // The domain of the current set, built only once the geometric corners (fewer) meet the budget.
+  bool domain_current = false;
+  auto update_domain = [&] {
+    result.domain = polycube_domain(voxels);
+    result.corners = static_cast<int>(result.domain.V.rows());
+    domain_current = true;
+  };
+  result.corners = std::numeric_limits<int>::max();
+  if (geometric <= opt.corner_budget) update_domain();
   while (result.corners > opt.corner_budget && result.moves < opt.max_moves) {
     struct Candidate {
       double score;
@@ -262,10 +268,11 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
     }
     if (!applied) break;
     ++result.moves;
-    if (geometric <= opt.corner_budget) result.corners = static_cast<int>(polycube_domain(voxels).V.rows());
+    domain_current = false;
+    if (geometric <= opt.corner_budget) update_domain();
   }
-  if (result.corners == std::numeric_limits<int>::max()) result.corners = static_cast<int>(polycube_domain(voxels).V.rows());
-  if (quad_genus(voxel_boundary(voxels).Q) != genus)
+  if (!domain_current) update_domain();
+  if (result.domain.genus != genus)
     throw MeshingError("staircase simplification: internal error, the voxel set lost its genus");
   result.mismatch = count_mismatch(voxels, reference);
   return result;

@@ -5,6 +5,7 @@
 // edges) and pushes it in by one cell (the cells behind it leave the set) or pulls it out by one
 // (the cells in front of it join). Unlike removing a lattice plane, a move changes the set only
 // where it acts, so a rounded part keeps its bulk while its staircases flatten.
+#include "surface/polycube_domain.h"
 #include "surface/voxel_set.h"
 
 namespace polyhex {
@@ -17,7 +18,8 @@ struct StaircaseOptions {
 struct StaircaseResult {
   int moves = 0;            ///< moves applied
   long long mismatch = 0;   ///< cells whose occupancy differs from the reference afterwards
-  int corners = 0;          ///< corners of polycube_domain() of the result
+  PolycubeDomain domain;    ///< polycube_domain() of the result
+  int corners = 0;          ///< its corner count
 };
 
 /// The lattice points of `voxels` where the boundary is neither flat nor a straight crease: the
