@@ -34,7 +34,7 @@ nlohmann::json quad_untangling_json(const QuadUntangling& u) {
 Command add_hex(CLI::App& app, const GlobalOptions& g) {
   auto* sub = app.add_subcommand("hex", "the whole pipeline: polycube map, tetrahedralization, volumetric map, hex mesh");
   struct Args {
-    std::string path, out, keep, report, quads;
+    std::string path, out, keep, report, quads, seed_grids;
     int corners = 60, cells = 20000;
     double size = -1;
     double untangle_seconds = UntangleOptions{}.max_seconds;
@@ -54,6 +54,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_flag("--strict-corners", args->strict_corners,
                 "exit 3 when no polycube fits the corner budget (default: take the one with the fewest corners found)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
+  add_seed_grids_option(sub, args->seed_grids);
   sub->add_option("--alpha", args->alpha, "weight of the area term of the surface map's optimization")->capture_default_str();
   sub->add_option("--optimize-rounds", args->optimize_rounds,
                   "rounds of Algorithm 1 on the surface map (0: the initial map; see bench/hex.md)")
@@ -76,6 +77,10 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.cells = args->cells;
             opt.size = args->size;
             opt.align = !args->no_align;
+            if (!args->seed_grids.empty()) {
+              opt.seed_starts = parse_seed_grids(args->seed_grids);
+              opt.simplified_seed_starts.clear();
+            }
             opt.padding = !args->no_padding;
             if (args->no_sliding) opt.sliding.rounds = 0;
             opt.alpha = args->alpha;

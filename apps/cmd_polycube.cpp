@@ -12,7 +12,7 @@ namespace polyhex::app {
 Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   auto* sub = app.add_subcommand("polycube", "the surface stage: polycube domain under a corner budget and the surface map");
   struct Args {
-    std::string path, dir;
+    std::string path, dir, seed_grids;
     int corners = 60;
     double alpha = 1.0, optimize_seconds = PolycubeMapOptions{}.max_seconds;
     int optimize_rounds = PolycubeMapOptions{}.max_iterations;
@@ -31,6 +31,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
       ->capture_default_str();
   sub->add_flag("--no-optimize", args->no_optimize, "skip the optimization (Algorithm 1)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
+  add_seed_grids_option(sub, args->seed_grids);
   sub->footer(
       "Writes DIR/domain.vtp, DIR/surface_map.vtp and DIR/report.json (CONTRACT.md).");
   return {sub, [args, &g] {
@@ -45,6 +46,10 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
             opt.alpha = args->alpha;
             opt.max_seconds = args->optimize_seconds;
             opt.max_iterations = args->optimize_rounds;
+            if (!args->seed_grids.empty()) {
+              opt.seed_starts = parse_seed_grids(args->seed_grids);
+              opt.simplified_seed_starts.clear();
+            }
             const PolycubeMap m = polycube_map(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             ensure_directory(args->dir);

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
@@ -52,6 +53,41 @@ void ensure_directory(const std::string& dir) {
   if (fs::is_directory(dir, ec)) return;
   if (!fs::create_directory(dir, ec) && !fs::is_directory(dir))
     throw IoError("cannot create " + dir + ": " + ec.message());
+}
+
+std::vector<int> parse_seed_grids(const std::string& text) {
+  std::vector<int> grids;
+  if (text == "none") return grids;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    size_t used = 0;
+    int n = 0;
+    try {
+      n = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || n < 2)
+      throw InvalidInput("'" + item + "' is not a grid size (an integer of at least 2, or none)");
+    grids.push_back(n);
+  }
+  if (grids.empty() || text.back() == ',') throw InvalidInput("give grid sizes separated by commas, or none");
+  return grids;
+}
+
+void add_seed_grids_option(CLI::App* sub, std::string& value) {
+  sub->add_option("--seed-grids", value,
+                  "voxel grids (cells along the longest side) also seeded from and simplified to the budget, e.g. "
+                  "12,16, or none; default 12,16, and 20,24 too where no uniform grid fits the budget")
+      ->check([](const std::string& s) {
+        try {
+          parse_seed_grids(s);
+          return std::string();
+        } catch (const InvalidInput& e) {
+          return std::string(e.what());
+        }
+      });
 }
 
 void write_surface_stage(const std::string& dir, const PolycubeMap& m) {

@@ -1,8 +1,10 @@
 #pragma once
 // Shared pieces of the pipeline commands: reading and validating the input surface, the report's
 // common fields, and writing JSON atomically.
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/mesh.h"
 #include "core/progress.h"
@@ -31,6 +33,12 @@ void write_json(const std::string& path, const nlohmann::json& j);
 void check_output_directory(const std::string& dir);
 /// Creates `dir` if it does not exist (its parent must). @throws IoError
 void ensure_directory(const std::string& dir);
+
+/// The seed grids of the surface stage (PolycubeMapOptions::seed_starts): --seed-grids on `sub`,
+/// "none" or grid sizes separated by commas; given, they replace both default lists.
+void add_seed_grids_option(CLI::App* sub, std::string& value);
+/// @throws InvalidInput for anything but "none" or comma-separated integers of at least 2
+std::vector<int> parse_seed_grids(const std::string& text);
 
 /// DIR/domain.vtp and DIR/surface_map.vtp of the surface stage (CONTRACT.md).
 void write_surface_stage(const std::string& dir, const PolycubeMap& m);

@@ -27,6 +27,9 @@ struct HexPipelineOptions {
   int cells = 20000;       ///< --cells: about this many hexes (ignored when size > 0)
   double size = -1;        ///< --size: hex edge length in input units
   bool align = true;
+  /// PolycubeMapOptions::seed_starts and simplified_seed_starts (--seed-grids sets the first, clears the second)
+  std::vector<int> seed_starts = PolycubeMapOptions{}.seed_starts;
+  std::vector<int> simplified_seed_starts = PolycubeMapOptions{}.simplified_seed_starts;
   int optimize_rounds = 1;           ///< rounds of Algorithm 1 on the surface map (--optimize-rounds; 0: the initial map)
   double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer

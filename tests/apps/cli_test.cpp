@@ -178,6 +178,31 @@ TEST(CliPolycube, WritesTheContractFilesForASphere) {
   }
 }
 
+// --seed-grids decides which finer grids compete with the first seed (report: seed_candidates).
+TEST(CliPolycube, SeedGridsChooseTheCandidates) {
+  const std::string dir = test::scratch_dir();
+  write_surface(dir + "/torus.obj", test::torus_surface(48, 24));
+  auto candidates = [&](const std::string& option, const std::string& out) {
+    const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/" + out + " --no-optimize " + option);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(test::read_file(dir + "/" + out + "/report.json"))["polycube"]["seed_candidates"];
+  };
+  const auto none = candidates("--seed-grids none", "none");
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_TRUE(none[0]["chosen"].get<bool>());
+  const auto first = none[0]["voxel_cells"].get<int>();
+  const auto one = candidates("--seed-grids " + std::to_string(first + 6), "one");
+  ASSERT_EQ(one.size(), 2u);
+  EXPECT_GE(one[1]["voxel_cells"].get<int>(), first + 6);
+  EXPECT_EQ(one[0]["chosen"].get<bool>() + one[1]["chosen"].get<bool>(), 1);
+  for (const char* bad : {"1", "12,x", "12,", "abc"}) {
+    const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/bad --seed-grids " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
+}
+
 TEST(CliPolycube, BudgetTooSmallForTheGenusExits3WithTheSmallestThatWorks) {
   const std::string dir = test::scratch_dir();
   write_surface(dir + "/torus.obj", test::torus_surface(48, 24));
