@@ -42,17 +42,9 @@ Target parse_target(const std::string& text, int default_corners) {
     t.kind = TargetKind::Polycube;
   } else if (text.rfind("polycube:", 0) == 0) {
     t.kind = TargetKind::Polycube;
-    const std::string n = text.substr(9);
-    size_t used = 0;
-    int value = 0;
-    try {
-      value = std::stoi(n, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (n.empty() || used != n.size() || value < 8)
-      throw InvalidInput("--target " + text + ": the corner budget must be an integer >= 8");
-    t.corners = value;
+    const std::optional<int> n = parse_integer(text.substr(9));
+    if (!n || *n < 8) throw InvalidInput("--target " + text + ": the corner budget must be an integer >= 8");
+    t.corners = *n;
   } else {
     throw InvalidInput("--target " + text + ": expected cube, sphere or polycube[:N]");
   }

@@ -55,22 +55,27 @@ void ensure_directory(const std::string& dir) {
     throw IoError("cannot create " + dir + ": " + ec.message());
 }
 
+std::optional<int> parse_integer(const std::string& text) {
+  size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size()) return std::nullopt;
+  return value;
+}
+
 std::vector<int> parse_seed_grids(const std::string& text) {
   std::vector<int> grids;
   if (text == "none") return grids;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || n < 2)
-      throw InvalidInput("'" + item + "' is not a grid size (an integer of at least 2, or none)");
-    grids.push_back(n);
+    const std::optional<int> n = parse_integer(item);
+    if (!n || *n < 2) throw InvalidInput("'" + item + "' is not a grid size (an integer of at least 2, or none)");
+    grids.push_back(*n);
   }
   if (grids.empty() || text.back() == ',') throw InvalidInput("give grid sizes separated by commas, or none");
   return grids;

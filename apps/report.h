@@ -3,6 +3,7 @@
 // common fields, and writing JSON atomically.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ void write_json(const std::string& path, const nlohmann::json& j);
 void check_output_directory(const std::string& dir);
 /// Creates `dir` if it does not exist (its parent must). @throws IoError
 void ensure_directory(const std::string& dir);
+
+/// `text` as an integer if it is one and nothing else ("12", not "12x" or "").
+std::optional<int> parse_integer(const std::string& text);
 
 /// The seed grids of the surface stage (PolycubeMapOptions::seed_starts): --seed-grids on `sub`,
 /// "none" or grid sizes separated by commas; given, they replace both default lists.
