@@ -72,7 +72,6 @@ const PointTables& tables() {
   return t;
 }
 
-constexpr int kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
 int configuration(const VoxelSet& v, int i, int j, int k) {
   int cfg = 0;
@@ -100,7 +99,7 @@ class Simplifier {
     std::vector<std::pair<int, std::vector<long long>>> out;
     std::vector<std::array<int, 3>> stack;
     auto face = [&](int i, int j, int k, int d) {
-      return v_.at(i, j, k) && !v_.at(i + kFace[d][0], j + kFace[d][1], k + kFace[d][2]);
+      return v_.at(i, j, k) && !v_.at(i + kCellFace[d][0], j + kCellFace[d][1], k + kCellFace[d][2]);
     };
     for (int k = 0; k < n.z(); ++k)
       for (int j = 0; j < n.y(); ++j)
@@ -116,7 +115,7 @@ class Simplifier {
               cells.push_back(v_.index(c[0], c[1], c[2]));
               for (int e = 0; e < 6; ++e) {
                 if (e / 2 == d / 2) continue;
-                const int a = c[0] + kFace[e][0], b = c[1] + kFace[e][1], g = c[2] + kFace[e][2];
+                const int a = c[0] + kCellFace[e][0], b = c[1] + kCellFace[e][1], g = c[2] + kCellFace[e][2];
                 if (!face(a, b, g, d)) continue;
                 int& s = seen[static_cast<size_t>(v_.index(a, b, g) * 6 + d)];
                 if (s) continue;
@@ -144,10 +143,9 @@ class Simplifier {
     const Eigen::Vector3i& n = v_.dims;
     for (long long c : m.cells) {
       e.mismatch_change += ref_.inside[static_cast<size_t>(c)] == m.value ? -1 : 1;
-      const int i = static_cast<int>(c % n.x()), j = static_cast<int>((c / n.x()) % n.y()),
-                k = static_cast<int>(c / (static_cast<long long>(n.x()) * n.y()));
+      const Eigen::Vector3i p = v_.cell(c);
       for (int q = 0; q < 8; ++q) {
-        const int a = i + (q & 1), b = j + ((q >> 1) & 1), g = k + ((q >> 2) & 1);
+        const int a = p.x() + (q & 1), b = p.y() + ((q >> 1) & 1), g = p.z() + ((q >> 2) & 1);
         const size_t id = static_cast<size_t>(a + (n.x() + 1) * (b + static_cast<long long>(n.y() + 1) * g));
         if (stamp_[id] == epoch_) continue;
         stamp_[id] = epoch_;
@@ -209,9 +207,8 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
   Simplifier simplifier(voxels, reference);
   const Eigen::Vector3i& n = voxels.dims;
   auto interior = [&](long long c) {
-    const int i = static_cast<int>(c % n.x()), j = static_cast<int>((c / n.x()) % n.y()),
-              k = static_cast<int>(c / (static_cast<long long>(n.x()) * n.y()));
-    return i >= 1 && j >= 1 && k >= 1 && i + 2 <= n.x() && j + 2 <= n.y() && k + 2 <= n.z();
+    const Eigen::Vector3i p = voxels.cell(c);
+    return (p.array() >= 1).all() && (p.array() + 2 <= n.array()).all();
   };
   int geometric = geometric_corners(voxels);
   long long count = voxels.count();
@@ -232,7 +229,7 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
     };
     std::vector<Candidate> candidates;
     for (auto& [d, cells] : simplifier.regions()) {
-      const long long step = kFace[d][0] + n.x() * (kFace[d][1] + static_cast<long long>(n.y()) * kFace[d][2]);
+      const long long step = kCellFace[d][0] + n.x() * (kCellFace[d][1] + static_cast<long long>(n.y()) * kCellFace[d][2]);
       Move push{cells, 0}, pull{cells, 1};
       bool inside_grid = true;
       for (long long& c : pull.cells) {

@@ -54,8 +54,6 @@ VoxelSet voxelize(const TriMesh& surface, double cell) {
 
 namespace {
 
-constexpr int kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-
 // Labels the 6-connected components of cells whose flag equals `value`; returns the count.
 int label_components(const VoxelSet& v, bool value, std::vector<int>& label) {
   label.assign(v.inside.size(), -1);
@@ -70,7 +68,7 @@ int label_components(const VoxelSet& v, bool value, std::vector<int>& label) {
         while (!queue.empty()) {
           const auto c = queue.front();
           queue.pop_front();
-          for (const auto& d : kFace) {
+          for (const auto& d : kCellFace) {
             const int a = c[0] + d[0], b = c[1] + d[1], e = c[2] + d[2];
             if (a < 0 || b < 0 || e < 0 || a >= v.dims.x() || b >= v.dims.y() || e >= v.dims.z()) continue;
             const long long n = v.index(a, b, e);
@@ -185,7 +183,7 @@ VoxelBoundary voxel_boundary(const VoxelSet& v) {
       for (int i = 0; i < v.dims.x(); ++i) {
         if (!v.at(i, j, k)) continue;
         for (int d = 0; d < 6; ++d) {
-          if (v.at(i + kFace[d][0], j + kFace[d][1], k + kFace[d][2])) continue;
+          if (v.at(i + kCellFace[d][0], j + kCellFace[d][1], k + kCellFace[d][2])) continue;
           const int a = d / 2, b = (a + 1) % 3, c = (a + 2) % 3;
           std::array<int, 3> base = {i, j, k};
           if (d % 2 == 0) base[a] += 1;

@@ -11,6 +11,10 @@
 
 namespace polyhex {
 
+/// The six face neighbours of a cell, in the order of the axis labels (core/axis.h: +X, -X, +Y,
+/// -Y, +Z, -Z).
+inline constexpr int kCellFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
 struct VoxelSet {
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();  ///< cells per axis; the outermost layer is kept empty
   std::array<std::vector<double>, 3> planes;  ///< per axis dims[a] + 1 increasing coordinates
@@ -22,6 +26,11 @@ struct VoxelSet {
   Eigen::Vector3d lattice_point(int i, int j, int k) const { return {planes[0][i], planes[1][j], planes[2][k]}; }
 
   long long index(int i, int j, int k) const { return i + static_cast<long long>(dims.x()) * (j + static_cast<long long>(dims.y()) * k); }
+  /// The (i, j, k) of a cell index: the inverse of index().
+  Eigen::Vector3i cell(long long c) const {
+    return {static_cast<int>(c % dims.x()), static_cast<int>((c / dims.x()) % dims.y()),
+            static_cast<int>(c / (static_cast<long long>(dims.x()) * dims.y()))};
+  }
   /// False outside the grid.
   bool at(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && i < dims.x() && j < dims.y() && k < dims.z() && inside[index(i, j, k)];
