@@ -104,13 +104,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                            {"genus", in.report.genus[0]}}},
                 {"polycube", polycube_json(r.surface, args->corners)},
                 {"surface_map", surface_map_json(r.surface, in.report.vertices)},
-                {"volume_map",
-                 {{"tets", r.volume.tets.T.rows()}, {"inverted_tets", r.volume.inverted_after},
-                  {"inverted_before_untangling", r.volume.inverted_before},
-                  {"untangle_iterations", r.volume.untangle_iterations},
-                  {"untangle_inner_iterations", r.volume.untangle_inner_iterations},
-                  {"inverted_after_quantization", r.inverted_after_quantization},
-                  {"dropped_slivers", r.volume.dropped_slivers}, {"needle_edges", r.volume.needle_edges}}},
+                {"volume_map", volume_map_json(r.volume)},
                 {"hex",
                  {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
@@ -149,6 +143,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"hex_sliding", r.seconds_sliding},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
+            report["volume_map"]["inverted_after_quantization"] = r.inverted_after_quantization;
             if (!args->report.empty()) write_json(args->report, report);
             if (!args->keep.empty()) {
               ensure_directory(args->keep);

@@ -342,18 +342,14 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
               nlohmann::json report = {
                   {"polyhex_version", kVersion},
                   {"surfaces", surfaces_json},
-                  {"volume_map",
-                   {{"tets", vm.tets.T.rows()}, {"vertices", vm.tets.V.rows()}, {"inverted_tets", vm.inverted_after},
-                    {"inverted_before_untangling", vm.inverted_before}, {"untangle_iterations", vm.untangle_iterations},
-                    {"untangle_inner_iterations", vm.untangle_inner_iterations}, {"split_edges", vm.split_edges},
-                    {"split_faces", vm.split_faces}, {"split_tets", vm.split_tets}, {"dropped_slivers", vm.dropped_slivers},
-                    {"needle_edges", vm.needle_edges}, {"regions", vm.region.maxCoeff() + 1},
-                    {"map_over_factorization", vm.seconds_factorize > 0 ? map_seconds / vm.seconds_factorize : 0.0}}},
+                  {"volume_map", volume_map_json(vm)},
                   {"timings_s",
                    {{"tetrahedralize", vm.seconds_tetrahedralize}, {"presplit", vm.seconds_presplit},
                     {"factorize", vm.seconds_factorize}, {"factorize_and_solve", vm.seconds_factorize_and_solve},
                     {"untangle", vm.seconds_untangle}, {"total", progress.total_seconds()}}},
                   {"peak_rss_mb", peak_rss_mb()}};
+              report["volume_map"]["regions"] = vm.region.maxCoeff() + 1;
+              report["volume_map"]["map_over_factorization"] = vm.seconds_factorize > 0 ? map_seconds / vm.seconds_factorize : 0.0;
               write_json(args->report, report);
             }
             progress.done();

@@ -151,4 +151,18 @@ nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {
           {"split_faces", m.layout.split_faces}};
 }
 
+nlohmann::json volume_map_json(const VolumeMap& vm) {
+  return {{"tets", vm.tets.T.rows()},
+          {"vertices", vm.tets.V.rows()},
+          {"inverted_tets", vm.inverted_after},
+          {"inverted_before_untangling", vm.inverted_before},
+          {"untangle_iterations", vm.untangle_iterations},
+          {"untangle_inner_iterations", vm.untangle_inner_iterations},
+          {"split_edges", vm.split_edges},
+          {"split_faces", vm.split_faces},
+          {"split_tets", vm.split_tets},
+          {"dropped_slivers", vm.dropped_slivers},
+          {"needle_edges", vm.needle_edges}};
+}
+
 }  // namespace polyhex::app

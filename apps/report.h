@@ -11,6 +11,7 @@
 #include "core/progress.h"
 #include "io/surface_validation.h"
 #include "surface/polycube_map.h"
+#include "volume/volume_map.h"
 
 namespace polyhex::app {
 
@@ -50,5 +51,7 @@ void write_surface_stage(const std::string& dir, const PolycubeMap& m);
 /// The report's "polycube" and "surface_map" objects for a surface-stage result.
 nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget);
 nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices);
+/// The report's "volume_map" object (the fields `volmap` and `hex` share) for a volume-stage result.
+nlohmann::json volume_map_json(const VolumeMap& vm);
 
 }  // namespace polyhex::app
