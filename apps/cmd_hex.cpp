@@ -40,7 +40,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double untangle_seconds = UntangleOptions{}.max_seconds;
     double alpha = 1.0;
     int optimize_rounds = HexPipelineOptions{}.optimize_rounds;
-    bool no_align = false, no_padding = false, no_sliding = false, strict_corners = false;
+    bool no_align = false, no_padding = false, cube_targets = false, no_sliding = false, strict_corners = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -61,6 +61,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-padding", args->no_padding, "no padding layer along the boundary");
+  sub->add_flag("--cube-targets", args->cube_targets,
+                "hexes aim at cubes of their mean edge in the optimization (default: boxes of their own sides, with cubes "
+                "tried where hexes stay inverted)");
   sub->add_flag("--no-sliding", args->no_sliding, "boundary vertices stay where the map put them (no sliding on the surface)");
   sub->add_option("--untangle-seconds", args->untangle_seconds, "safety cap on each untangling (volume map and hexes); past it the iterate with the fewest inverted elements is kept, and the volume map exits 3 if too many stay inverted")
       ->capture_default_str()
@@ -82,6 +85,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
               opt.simplified_seed_starts.clear();
             }
             opt.padding = !args->no_padding;
+            if (args->cube_targets) opt.target = HexTarget::Cube;
             if (args->no_sliding) opt.sliding.rounds = 0;
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
@@ -109,6 +113,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                  {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
                   {"hausdorff_relative", r.hausdorff_relative}, {"padding", opt.padding},
+                  {"targets", r.target == HexTarget::Box ? "box" : "cube"}, {"cube_rescued_regions", r.cube_rescued_regions},
+                  {"cube_targets_tried", r.cube_fallback_tried},
                   {"min_scaled_jacobian_extracted", r.min_scaled_jacobian_extracted},
                   {"inverted_corners_before_untangling", r.untangling.inverted_before},
                   {"inverted_corners_after_untangling", r.untangling.inverted_after},

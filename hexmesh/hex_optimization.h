@@ -44,13 +44,27 @@ struct HexUntangling {
 /// @throws InvalidInput naming `what` if roles does not have #mesh.V entries
 void check_roles(const char* what, const std::vector<VertexRole>& roles, const HexMesh& mesh);
 
+/// What the corners of a hex aim at in untangle_hexes() and the functions built on it.
+enum class HexTarget {
+  /// The corner of the box whose sides are the hex's mean edge lengths along its three
+  /// directions: the scaled Jacobian asks for right angles, not equal sides, and the pulled-back
+  /// grid hexes are boxes of the map's aspect (padding hexes a quarter as thick as wide). At 10,000
+  /// cells (bench/hex.md) the mean scaled Jacobian rose on all eleven meshes against Cube, by
+  /// 0.001 (two-torus) to 0.111 (rockerarm), and bunny and fandisk ended with one inverted hex
+  /// (where hex_pipeline() falls back to Cube).
+  Box,
+  Cube,  ///< the corner of the cube of the hex's mean edge length
+};
+
 /// Untangles and shapes the hexes by moving the Free vertices (the others stay): untangle() over
 /// the 8 corner tets of every hex (corner and its three edge neighbours, the frames of the scaled
-/// Jacobian), each aiming at a cube corner of the hex's mean edge length, preconditioned by the
-/// graph Laplacian of the free vertices (one factorization).
+/// Jacobian), each aiming at `target` as measured on the hex when it starts, preconditioned by the
+/// graph Laplacian of the free vertices (one factorization; for Box targets each edge weighted by
+/// (the hex's mean edge / its mean edge along the edge's direction)^2).
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
-HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {});
+HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {},
+                             HexTarget target = HexTarget::Box);
 
 struct SlidingOptions {
   int rounds = 2;            ///< slides, each followed by putting the sliding vertices back on the surface; 0: none
@@ -75,6 +89,7 @@ struct SlidingOptions {
   /// lambda and time budget of the slides and of the untangle_hexes() after them (those take at
   /// most 2 outer iterations)
   UntangleOptions untangle;
+  HexTarget target = HexTarget::Box;  ///< of the slides and the untangles
 };
 
 /// untangle_hexes() with the boundary sliding: OnSurface vertices move in the tangent plane of the
@@ -96,6 +111,7 @@ struct ReleaseOptions {
   int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them
   double max_slide = 1.5;   ///< a freed vertex may end at most this many of its mean edge lengths from where it was
   UntangleOptions untangle; ///< of each of the two untangles of the region
+  HexTarget target = HexTarget::Box;
 };
 
 struct Release {

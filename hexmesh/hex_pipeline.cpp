@@ -135,7 +135,10 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     carry_inner(unsmoothed);
     r.seconds_quad_smoothing = seconds_since(t_quads) - r.seconds_quad_untangling;
   }
-  t_untangle = std::chrono::steady_clock::now();
+  // From here on the hexes aim at opt.target. Where some stay inverted with Box targets, the
+  // regions around them are released once more aiming at cubes; where that is not enough, the same
+  // steps run again from here with Cube targets, and the result with fewer inverted hexes (then
+  // the higher mean scaled Jacobian) is kept.
   UntangleOptions hex_untangle = opt.volume.untangle;
   // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
   // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
@@ -143,67 +146,102 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // run-to-run noise (mean scaled Jacobian within 0.005, inverted hexes 1 more on horse, 6 fewer
   // on fandisk) and the run is shorter: goathead 44 -> 25 s, horse 65 -> 41 s, fandisk 72 -> 41 s.
   hex_untangle.max_stalled_outer = 1;
-  r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle);
-  // Where the smoothed boundary leaves hexes inverted, the map's boundary goes back around them
-  // and the interior follows: a short untangle, started close to its end.
-  UntangleOptions follow = hex_untangle;
-  follow.max_outer = std::min(follow.max_outer, 2);
-  for (int pass = 0; pass < opt.put_back_passes && opt.quad_smoothing.iterations > 0; ++pass) {
-    const int back = put_back_near_inverted(r.hexes.hex, put_back_to, opt.put_back_rings);
-    if (back == 0) break;
-    r.put_back_near_inverted += back;
-    r.untangling.inverted_after = untangle_hexes(r.hexes.hex, roles, follow).inverted_after;
-  }
-  r.seconds_untangle_hexes = seconds_since(t_untangle);
-  const SurfaceProjector projector(surface);
-  if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
-  // Hexes still inverted are locked by their surface vertices: release them, region by region.
-  ReleaseOptions release;
-  release.untangle = hex_untangle;
-  for (int attempt = 0; attempt < opt.release_attempts; ++attempt) {
-    const Release round = release_inverted(r.hexes.hex, roles, surface, release);
-    if (!round.kept) break;
-    r.released_vertices += round.freed;
-  }
-  // Last: from the mesh untangled as far as it goes, so that its guard never lets a hex fold.
-  if (opt.sliding.rounds > 0) {
-    const auto t_slide = std::chrono::steady_clock::now();
-    SlidingOptions sliding = opt.sliding;
-    sliding.untangle = hex_untangle;
-    r.sliding = slide_hexes(r.hexes.hex, roles, surface, sliding);
-    r.seconds_sliding = seconds_since(t_slide);
-  }
-  // Hexes still inverted behind boundary quads folded on the surface, which the coverage rule held:
-  // the quads around them are unfolded once more with a looser rule, the interior follows, and the
-  // result is kept only if fewer hexes stay inverted.
-  const auto t_last = std::chrono::steady_clock::now();
-  for (int round = 0; round < opt.last_unfoldings && opt.quad_untangling.rounds > 0; ++round) {
-    const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
-    std::vector<char> seeds(r.hexes.hex.V.rows(), 0);
-    int inverted = 0;
-    for (Eigen::Index h = 0; h < sj.size(); ++h)
-      if (sj[h] <= 0) {
-        ++inverted;
-        for (int k = 0; k < 8; ++k) seeds[r.hexes.hex.H(h, k)] = 1;
-      }
-    if (round == 0) r.last_unfolding_inverted = {inverted, inverted};
-    if (inverted == 0) break;
-    const Eigen::MatrixX3d kept = r.hexes.hex.V;
-    QuadUntanglingOptions last = opt.quad_untangling;
-    last.cover = opt.last_unfolding_cover;
-    const QuadUntangling q = untangle_boundary_quads(r.hexes.hex, roles, surface, last, &seeds);
-    carry_inner(kept);
-    untangle_hexes(r.hexes.hex, roles, follow);
-    const int after = static_cast<int>((scaled_jacobians(r.hexes.hex).array() <= 0).count());
-    if (after >= inverted) {
-      r.hexes.hex.V = kept;
-      break;
+  auto finish = [&](HexTarget target) {
+    t_untangle = std::chrono::steady_clock::now();
+    r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle, target);
+    // Where the smoothed boundary leaves hexes inverted, the map's boundary goes back around them
+    // and the interior follows: a short untangle, started close to its end.
+    UntangleOptions follow = hex_untangle;
+    follow.max_outer = std::min(follow.max_outer, 2);
+    for (int pass = 0; pass < opt.put_back_passes && opt.quad_smoothing.iterations > 0; ++pass) {
+      const int back = put_back_near_inverted(r.hexes.hex, put_back_to, opt.put_back_rings);
+      if (back == 0) break;
+      r.put_back_near_inverted += back;
+      r.untangling.inverted_after = untangle_hexes(r.hexes.hex, roles, follow, target).inverted_after;
     }
-    r.last_unfolding_inverted[1] = after;
-    r.last_unfolding_moved += q.moved;
-    ++r.last_unfoldings_kept;
+    r.seconds_untangle_hexes = seconds_since(t_untangle);
+    const SurfaceProjector projector(surface);
+    if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
+    // Hexes still inverted are locked by their surface vertices: release them, region by region.
+    ReleaseOptions release;
+    release.untangle = hex_untangle;
+    release.target = target;
+    for (int attempt = 0; attempt < opt.release_attempts; ++attempt) {
+      const Release round = release_inverted(r.hexes.hex, roles, surface, release);
+      if (!round.kept) break;
+      r.released_vertices += round.freed;
+    }
+    // Last: from the mesh untangled as far as it goes, so that its guard never lets a hex fold.
+    if (opt.sliding.rounds > 0) {
+      const auto t_slide = std::chrono::steady_clock::now();
+      SlidingOptions sliding = opt.sliding;
+      sliding.untangle = hex_untangle;
+      sliding.target = target;
+      r.sliding = slide_hexes(r.hexes.hex, roles, surface, sliding);
+      r.seconds_sliding = seconds_since(t_slide);
+    }
+    // Hexes still inverted behind boundary quads folded on the surface, which the coverage rule held:
+    // the quads around them are unfolded once more with a looser rule, the interior follows, and the
+    // result is kept only if fewer hexes stay inverted.
+    const auto t_last = std::chrono::steady_clock::now();
+    for (int round = 0; round < opt.last_unfoldings && opt.quad_untangling.rounds > 0; ++round) {
+      const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+      std::vector<char> seeds(r.hexes.hex.V.rows(), 0);
+      int inverted = 0;
+      for (Eigen::Index h = 0; h < sj.size(); ++h)
+        if (sj[h] <= 0) {
+          ++inverted;
+          for (int k = 0; k < 8; ++k) seeds[r.hexes.hex.H(h, k)] = 1;
+        }
+      if (round == 0) r.last_unfolding_inverted = {inverted, inverted};
+      if (inverted == 0) break;
+      const Eigen::MatrixX3d kept = r.hexes.hex.V;
+      QuadUntanglingOptions last = opt.quad_untangling;
+      last.cover = opt.last_unfolding_cover;
+      const QuadUntangling q = untangle_boundary_quads(r.hexes.hex, roles, surface, last, &seeds);
+      carry_inner(kept);
+      untangle_hexes(r.hexes.hex, roles, follow, target);
+      const int after = static_cast<int>((scaled_jacobians(r.hexes.hex).array() <= 0).count());
+      if (after >= inverted) {
+        r.hexes.hex.V = kept;
+        break;
+      }
+      r.last_unfolding_inverted[1] = after;
+      r.last_unfolding_moved += q.moved;
+      ++r.last_unfoldings_kept;
+    }
+    r.seconds_quad_untangling += seconds_since(t_last);
+  };
+  const HexPipelineResult unfinished = opt.cube_fallback && opt.target == HexTarget::Box ? r : HexPipelineResult{};
+  finish(opt.target);
+  r.target = opt.target;
+  if (opt.cube_fallback && opt.target == HexTarget::Box) {
+    Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+    int inverted = static_cast<int>((sj.array() <= 0).count());
+    // First where they are: the regions around the inverted hexes released again, aiming at cubes.
+    ReleaseOptions rescue;
+    rescue.untangle = hex_untangle;
+    rescue.target = HexTarget::Cube;
+    for (int attempt = 0; attempt < opt.release_attempts && inverted > 0; ++attempt) {
+      const Release round = release_inverted(r.hexes.hex, roles, surface, rescue);
+      if (!round.kept) break;
+      r.released_vertices += round.freed;
+      r.cube_rescued_regions += 1;
+      sj = scaled_jacobians(r.hexes.hex);
+      inverted = static_cast<int>((sj.array() <= 0).count());
+    }
+    if (inverted > 0) {
+      HexPipelineResult box = std::move(r);
+      r = unfinished;
+      finish(HexTarget::Cube);
+      const Eigen::VectorXd cube = scaled_jacobians(r.hexes.hex);
+      const int cube_inverted = static_cast<int>((cube.array() <= 0).count());
+      const bool take_cube = cube_inverted < inverted || (cube_inverted == inverted && cube.mean() > sj.mean());
+      if (take_cube) r.target = HexTarget::Cube;
+      else r = std::move(box);
+      r.cube_fallback_tried = true;
+    }
   }
-  r.seconds_quad_untangling += seconds_since(t_last);
   r.seconds_optimize = seconds_since(t);
   r.folded_quad_corners = folded_quad_corners(r.hexes.hex, surface);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "core/exact_geometry.h"
 #include "hexmesh/hex_quality.h"
@@ -41,6 +43,23 @@ TEST(UntangleHexes, PerfectGridStaysPerfect) {
   EXPECT_EQ(u.inverted_after, 0);
   EXPECT_LE((grid.V - before.V).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_GE(scaled_jacobians(grid).minCoeff(), 1 - 1e-9);
+}
+
+TEST(UntangleHexes, GradedBoxGridStaysWhereItIs) {
+  // Layers a quarter as thick as wide at both ends, as a padding layer is: every corner already is
+  // the corner of its hex's own box, the energy's minimum; cube targets would thicken them.
+  const int n = 6;
+  HexMesh grid = test::hex_grid(n);
+  const double z[] = {0, 0.25, 0.5, 1.5, 2.5, 2.75, 3};
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) grid.V(v, 2) = z[static_cast<int>(std::lround(grid.V(v, 2)))];
+  const HexMesh before = grid;
+  const HexUntangling u = untangle_hexes(grid, boundary_fixed(n));
+  EXPECT_EQ(u.inverted_after, 0);
+  EXPECT_LE((grid.V - before.V).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_GE(scaled_jacobians(grid).minCoeff(), 1 - 1e-9);
+  HexMesh cubes = before;
+  untangle_hexes(cubes, boundary_fixed(n), {}, HexTarget::Cube);
+  EXPECT_GT((cubes.V - before.V).cwiseAbs().maxCoeff(), 0.01) << "cube targets move the thin layers";
 }
 
 TEST(UntangleHexes, FoldedInteriorIsUntangledWithTheBoundaryFixed) {
