@@ -135,10 +135,10 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     carry_inner(unsmoothed);
     r.seconds_quad_smoothing = seconds_since(t_quads) - r.seconds_quad_untangling;
   }
-  // From here on the hexes aim at opt.target. Where some stay inverted with Box targets, the
-  // regions around them are released once more aiming at cubes; where that is not enough, the same
+  // From here on the hexes aim at opt.target. Where some stay inverted with Box targets, the same
   // steps run again from here with Cube targets, and the result with fewer inverted hexes (then
-  // the higher mean scaled Jacobian) is kept.
+  // the higher mean scaled Jacobian) is kept. (Releasing the regions around them once more, aiming
+  // at cubes, kept no region on bunny or fandisk, the two meshes where it happens.)
   UntangleOptions hex_untangle = opt.volume.untangle;
   // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
   // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
@@ -216,20 +216,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   finish(opt.target);
   r.target = opt.target;
   if (opt.cube_fallback && opt.target == HexTarget::Box) {
-    Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
-    int inverted = static_cast<int>((sj.array() <= 0).count());
-    // First where they are: the regions around the inverted hexes released again, aiming at cubes.
-    ReleaseOptions rescue;
-    rescue.untangle = hex_untangle;
-    rescue.target = HexTarget::Cube;
-    for (int attempt = 0; attempt < opt.release_attempts && inverted > 0; ++attempt) {
-      const Release round = release_inverted(r.hexes.hex, roles, surface, rescue);
-      if (!round.kept) break;
-      r.released_vertices += round.freed;
-      r.cube_rescued_regions += 1;
-      sj = scaled_jacobians(r.hexes.hex);
-      inverted = static_cast<int>((sj.array() <= 0).count());
-    }
+    const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+    const int inverted = static_cast<int>((sj.array() <= 0).count());
     if (inverted > 0) {
       HexPipelineResult box = std::move(r);
       r = unfinished;

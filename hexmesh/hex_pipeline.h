@@ -61,9 +61,9 @@ struct HexPipelineOptions {
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   /// What the hexes aim at in the untanglings, the release and the sliding (--cube-targets: Cube).
   HexTarget target = HexTarget::Box;
-  /// With Box targets, where hexes stay inverted at the end: release_inverted() aiming at cubes
-  /// around them; where some still are, the steps from the interior untangling on again with
-  /// Cube targets, and whichever leaves fewer inverted hexes (then the higher mean) is kept.
+  /// With Box targets, where hexes stay inverted at the end: the steps from the interior
+  /// untangling on again with Cube targets, and whichever leaves fewer inverted hexes (then the
+  /// higher mean) is kept.
   bool cube_fallback = true;
 };
 
@@ -97,7 +97,6 @@ struct HexPipelineResult {
   double seconds_quantize = 0, seconds_extract = 0;
   double seconds_optimize = 0;     ///< padding, untangle_hexes(), smoothing, release and sliding
   HexTarget target = HexTarget::Box;  ///< the targets of the mesh returned
-  int cube_rescued_regions = 0;       ///< release_inverted() rounds kept aiming at cubes on the Box result
   bool cube_fallback_tried = false;   ///< the Box result kept inverted hexes and the steps ran again with Cube targets
 };
 
