@@ -146,6 +146,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // run-to-run noise (mean scaled Jacobian within 0.005, inverted hexes 1 more on horse, 6 fewer
   // on fandisk) and the run is shorter: goathead 44 -> 25 s, horse 65 -> 41 s, fandisk 72 -> 41 s.
   hex_untangle.max_stalled_outer = 1;
+  const SurfaceProjector projector(surface);
   auto finish = [&](HexTarget target) {
     t_untangle = std::chrono::steady_clock::now();
     r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle, target);
@@ -160,7 +161,6 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       r.untangling.inverted_after = untangle_hexes(r.hexes.hex, roles, follow, target).inverted_after;
     }
     r.seconds_untangle_hexes = seconds_since(t_untangle);
-    const SurfaceProjector projector(surface);
     if (opt.smoothing_sweeps > 0) r.smoothing_moves = smooth(r.hexes.hex, roles, &projector, {opt.smoothing_sweeps});
     // Hexes still inverted are locked by their surface vertices: release them, region by region.
     ReleaseOptions release;
