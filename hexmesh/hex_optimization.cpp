@@ -154,7 +154,7 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
   // weighs (mean edge / mean edge along its direction)^2, as in the Hessian of tr(J^T J): a padding
   // hex a quarter as thick as wide is 16 times as stiff across. (Unweighted, spot's first
   // untangling with box targets needed 25 outer iterations of 200 L-BFGS iterations for the energy
-  // that weighted it reaches in 6, and its whole hex optimization took 199 s instead of 14.)
+  // that weighted it reaches in 6, and its hex untangling took 186 s instead of 14.)
   std::vector<Eigen::Triplet<double>> triplets;
   if (moves)
     for (int i = 0; i < free_count; ++i) triplets.emplace_back(i, i, 1e-6);
