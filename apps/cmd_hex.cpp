@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -102,6 +104,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             hex.cell_data.push_back({"scaled_jacobian", r.scaled_jacobian, false});
             write_volume_mesh(args->out, hex);
             if (!args->quads.empty()) write_vtp(args->quads, r.hexes.hex.V, hex_boundary(r.hexes.hex.H));
+            const auto cube_hexes = r.targets.all == HexTarget::Cube
+                                        ? r.quality.cells
+                                        : std::count(r.targets.cube.begin(), r.targets.cube.end(), 1);
             nlohmann::json report = {
                 {"polyhex_version", kVersion},
                 {"input", {{"path", args->path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
@@ -113,7 +118,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                  {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
                   {"hausdorff_relative", r.hausdorff_relative}, {"padding", opt.padding},
-                  {"targets", r.target == HexTarget::Box ? "box" : "cube"}, {"cube_targets_tried", r.cube_fallback_tried},
+                  {"targets", r.targets.all == HexTarget::Cube ? "cube" : cube_hexes > 0 ? "mixed" : "box"},
+                  {"cube_target_hexes", cube_hexes}, {"cube_targets_tried", r.cube_fallback_runs > 0},
+                  {"cube_fallback_runs", r.cube_fallback_runs},
                   {"min_scaled_jacobian_extracted", r.min_scaled_jacobian_extracted},
                   {"inverted_corners_before_untangling", r.untangling.inverted_before},
                   {"inverted_corners_after_untangling", r.untangling.inverted_after},

@@ -160,4 +160,24 @@ std::vector<std::vector<int>> vertex_hexes(const HexMesh& mesh) {
   return out;
 }
 
+std::vector<char> hexes_near(const HexMesh& mesh, const std::vector<char>& seeds, int rings) {
+  if (seeds.size() != static_cast<size_t>(mesh.H.rows()))
+    throw InvalidInput("hexes_near: " + std::to_string(seeds.size()) + " flags for " + std::to_string(mesh.H.rows()) +
+                       " hexes");
+  const auto hexes = vertex_hexes(mesh);
+  std::vector<char> near = seeds;
+  std::vector<int> front;
+  for (size_t h = 0; h < seeds.size(); ++h)
+    if (seeds[h]) front.push_back(static_cast<int>(h));
+  for (int ring = 0; ring < rings && !front.empty(); ++ring) {
+    std::vector<int> next;
+    for (int h : front)
+      for (int k = 0; k < 8; ++k)
+        for (int g : hexes[mesh.H(h, k)])
+          if (!near[g]) near[g] = 1, next.push_back(g);
+    front = std::move(next);
+  }
+  return near;
+}
+
 }  // namespace polyhex

@@ -48,4 +48,8 @@ TriMesh quad_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& Q);
 /// The hexes around each vertex, ascending.
 std::vector<std::vector<int>> vertex_hexes(const HexMesh& mesh);
 
+/// #H flags: the hexes flagged in `seeds` (#H) and those within `rings` rings of them, a ring being
+/// the hexes that share a vertex with the previous ones.
+std::vector<char> hexes_near(const HexMesh& mesh, const std::vector<char>& seeds, int rings);
+
 }  // namespace polyhex

@@ -131,8 +131,11 @@ int edge_axis(int a, int b) { return a % 4 == b % 4 ? 2 : ((a % 4) ^ (b % 4)) ==
 // untangle() over the 8 corner tets of every hex, moving the vertices without `fixed`, each within
 // the range of its projector in `moves` when given.
 HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, const UntangleOptions& opt,
-                               const std::vector<Eigen::Matrix3d>* moves, HexTarget target) {
+                               const std::vector<Eigen::Matrix3d>* moves, const HexTargets& target) {
   HexUntangling out;
+  if (!target.cube.empty() && target.cube.size() != static_cast<size_t>(mesh.H.rows()))
+    throw InvalidInput("untangle_hexes: " + std::to_string(target.cube.size()) + " target flags for " +
+                       std::to_string(mesh.H.rows()) + " hexes");
   std::vector<int> index(fixed.size(), -1);
   int free_count = 0;
   for (size_t v = 0; v < fixed.size(); ++v)
@@ -162,7 +165,7 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
     for (const auto& e : kHexEdges) {
       const int a = index[static_cast<size_t>(mesh.H(h, e[0]))], b = index[static_cast<size_t>(mesh.H(h, e[1]))];
       double w = 1.0;
-      if (target == HexTarget::Box) {
+      if (target.box(h)) {
         const double l = along[static_cast<size_t>(h)][edge_axis(e[0], e[1])];
         if (l > 0) w = std::pow(length[static_cast<size_t>(h)] / l, 2);
       }
@@ -182,7 +185,7 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
     for (int c = 0; c < 8; ++c) {
       for (int k = 0; k < 4; ++k) tets(8 * h + c, k) = mesh.H(h, kHexCornerFrames[c][k]);
       Eigen::Matrix3d R = length[static_cast<size_t>(h)] * Eigen::Matrix3d::Identity();
-      if (target == HexTarget::Box)
+      if (target.box(h))
         for (int k = 0; k < 3; ++k) R(k, k) = along[static_cast<size_t>(h)][edge_axis(kHexCornerFrames[c][0], kHexCornerFrames[c][k + 1])];
       reference[static_cast<size_t>(8 * h + c)] = R;
     }
@@ -204,7 +207,7 @@ void check_roles(const char* what, const std::vector<VertexRole>& roles, const H
 }
 
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt,
-                             HexTarget target) {
+                             const HexTargets& target) {
   check_roles("untangle_hexes", roles, mesh);
   std::vector<char> fixed(roles.size(), 1);
   for (size_t v = 0; v < roles.size(); ++v) fixed[v] = roles[v] != VertexRole::Free;
@@ -371,6 +374,11 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
       if (local[v] < 0) local[v] = static_cast<int>(global.size()), global.push_back(v);
       part.H(static_cast<Eigen::Index>(i), k) = local[v];
     }
+  HexTargets targets = opt.target;
+  if (!opt.target.cube.empty()) {
+    targets.cube.resize(region.size());
+    for (size_t i = 0; i < region.size(); ++i) targets.cube[i] = opt.target.cube[static_cast<size_t>(region[i])];
+  }
   auto load = [&](const HexMesh& from) {
     part.V.resize(static_cast<Eigen::Index>(global.size()), 3);
     for (size_t i = 0; i < global.size(); ++i) part.V.row(static_cast<Eigen::Index>(i)) = from.V.row(global[i]);
@@ -409,7 +417,7 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
         moves[i] -= n * n.transpose();
       }
     }
-    untangle_corners(part, fixed, opt.untangle, &moves, opt.target);
+    untangle_corners(part, fixed, opt.untangle, &moves, targets);
   }
   HexMesh trial = mesh;
   store(trial);
@@ -430,7 +438,7 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
     if ((trial.V.row(v) - mesh.V.row(v)).norm() > opt.max_slide * edge / std::max(count, 1)) return false;
   }
   load(trial);
-  untangle_hexes(part, second, opt.untangle, opt.target);  // the interior follows the freed vertices' new positions
+  untangle_hexes(part, second, opt.untangle, targets);  // the interior follows the freed vertices' new positions
   store(trial);
   int change = 0;
   Eigen::VectorXd region_sj(static_cast<Eigen::Index>(region.size()));

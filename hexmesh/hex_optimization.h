@@ -56,6 +56,14 @@ enum class HexTarget {
   Cube,  ///< the corner of the cube of the hex's mean edge length
 };
 
+/// The targets of every hex: `all`, except the hexes flagged in `cube`, which aim at Cube.
+struct HexTargets {
+  HexTarget all = HexTarget::Box;
+  std::vector<char> cube;  ///< #H flags, or empty (none flagged)
+  HexTargets(HexTarget t = HexTarget::Box) : all(t) {}  // NOLINT: a single target converts
+  bool box(Eigen::Index h) const { return all == HexTarget::Box && (cube.empty() || !cube[static_cast<size_t>(h)]); }
+};
+
 /// Untangles and shapes the hexes by moving the Free vertices (the others stay): untangle() over
 /// the 8 corner tets of every hex (corner and its three edge neighbours, the frames of the scaled
 /// Jacobian), each aiming at `target` as measured on the hex when it starts, preconditioned by the
@@ -64,7 +72,7 @@ enum class HexTarget {
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
 HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const UntangleOptions& opt = {},
-                             HexTarget target = HexTarget::Box);
+                             const HexTargets& targets = {});
 
 struct SlidingOptions {
   int rounds = 2;            ///< slides, each followed by putting the sliding vertices back on the surface; 0: none
@@ -89,7 +97,7 @@ struct SlidingOptions {
   /// lambda and time budget of the slides and of the untangle_hexes() after them (those take at
   /// most 2 outer iterations)
   UntangleOptions untangle;
-  HexTarget target = HexTarget::Box;  ///< of the slides and the untangles
+  HexTargets target;  ///< of the slides and the untangles
 };
 
 /// untangle_hexes() with the boundary sliding: OnSurface vertices move in the tangent plane of the
@@ -111,7 +119,7 @@ struct ReleaseOptions {
   int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them
   double max_slide = 1.5;   ///< a freed vertex may end at most this many of its mean edge lengths from where it was
   UntangleOptions untangle; ///< of each of the two untangles of the region
-  HexTarget target = HexTarget::Box;
+  HexTargets target;
 };
 
 struct Release {

@@ -147,7 +147,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // on fandisk) and the run is shorter: goathead 44 -> 25 s, horse 65 -> 41 s, fandisk 72 -> 41 s.
   hex_untangle.max_stalled_outer = 1;
   const SurfaceProjector projector(surface);
-  auto finish = [&](HexTarget target) {
+  auto finish = [&](const HexTargets& target) {
     t_untangle = std::chrono::steady_clock::now();
     r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle, target);
     // Where the smoothed boundary leaves hexes inverted, the map's boundary goes back around them
@@ -212,23 +212,29 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     }
     r.seconds_quad_untangling += seconds_since(t_last);
   };
-  const HexPipelineResult unfinished = opt.cube_fallback && opt.target == HexTarget::Box ? r : HexPipelineResult{};
+  const bool fallback = opt.cube_fallback && opt.target == HexTarget::Box;
+  const HexPipelineResult unfinished = fallback ? r : HexPipelineResult{};
   finish(opt.target);
-  r.target = opt.target;
-  if (opt.cube_fallback && opt.target == HexTarget::Box) {
+  r.targets = opt.target;
+  for (int run = 0; fallback && run < 2; ++run) {
     const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
-    const int inverted = static_cast<int>((sj.array() <= 0).count());
-    if (inverted > 0) {
-      HexPipelineResult box = std::move(r);
-      r = unfinished;
-      finish(HexTarget::Cube);
-      const Eigen::VectorXd cube = scaled_jacobians(r.hexes.hex);
-      const int cube_inverted = static_cast<int>((cube.array() <= 0).count());
-      const bool take_cube = cube_inverted < inverted || (cube_inverted == inverted && cube.mean() > sj.mean());
-      if (take_cube) r.target = HexTarget::Cube;
-      else r = std::move(box);
-      r.cube_fallback_tried = true;
+    std::vector<char> inverted(static_cast<size_t>(sj.size()), 0);
+    for (Eigen::Index h = 0; h < sj.size(); ++h) inverted[static_cast<size_t>(h)] = sj[h] <= 0;
+    const auto count = std::count(inverted.begin(), inverted.end(), 1);
+    if (count == 0) break;
+    HexTargets targets(HexTarget::Cube);
+    if (run == 0) {
+      targets.all = HexTarget::Box;
+      targets.cube = hexes_near(r.hexes.hex, inverted, opt.cube_fallback_rings);
     }
+    HexPipelineResult best = std::move(r);
+    r = unfinished;
+    finish(targets);
+    r.targets = std::move(targets);
+    const Eigen::VectorXd again = scaled_jacobians(r.hexes.hex);
+    const auto again_count = (again.array() <= 0).count();
+    if (again_count > count || (again_count == count && again.mean() <= sj.mean())) r = std::move(best);
+    r.cube_fallback_runs = run + 1;
   }
   r.seconds_optimize = seconds_since(t);
   r.folded_quad_corners = folded_quad_corners(r.hexes.hex, surface);

@@ -62,9 +62,16 @@ struct HexPipelineOptions {
   /// What the hexes aim at in the untanglings, the release and the sliding (--cube-targets: Cube).
   HexTarget target = HexTarget::Box;
   /// With Box targets, where hexes stay inverted at the end: the steps from the interior
-  /// untangling on again with Cube targets, and whichever leaves fewer inverted hexes (then the
-  /// higher mean) is kept.
+  /// untangling on again, with Cube targets on the hexes left inverted and cube_fallback_rings
+  /// rings of hexes around them (Box on the others), then, if some still stay inverted, with Cube
+  /// targets on all; of the meshes made, the one with the fewest inverted hexes (then the higher
+  /// mean) is kept.
   bool cube_fallback = true;
+  /// At 10,000 cells (bench/hex.md), where the Box run left one inverted hex, min / mean scaled
+  /// Jacobian with 4 rings against Cube on all: bunny 0.017 / 0.879 against 0.015 / 0.835 (396 of
+  /// 14,080 hexes aim at cubes), fandisk 0.007 / 0.859 against 0.027 / 0.821 (410 of 11,988), none
+  /// inverted. With 2 rings (75 hexes) fandisk kept its inverted hex.
+  int cube_fallback_rings = 4;
 };
 
 struct HexPipelineResult {
@@ -96,8 +103,10 @@ struct HexPipelineResult {
   double hausdorff_relative = 0;     ///< hex boundary vs input surface, over the input's bounding-box diagonal
   double seconds_quantize = 0, seconds_extract = 0;
   double seconds_optimize = 0;     ///< padding, untangle_hexes(), smoothing, release and sliding
-  HexTarget target = HexTarget::Box;  ///< the targets of the mesh returned
-  bool cube_fallback_tried = false;   ///< the Box result kept inverted hexes and the steps ran again with Cube targets
+  HexTargets targets;             ///< of the mesh returned
+  /// Runs of the steps with Cube targets after the Box run kept inverted hexes (cube_fallback):
+  /// 0, 1 (around the inverted hexes) or 2 (then on all hexes).
+  int cube_fallback_runs = 0;
 };
 
 /// @param surface  validated, outward, one component; `genus` its genus

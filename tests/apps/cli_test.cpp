@@ -253,13 +253,19 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   const auto q = run_polyhex("--quiet quality --json " + dir + "/sphere.vtk");
   ASSERT_EQ(q.exit_code, 0) << q.err;
   EXPECT_NEAR(nlohmann::json::parse(q.out)["mean_scaled_jacobian"].get<double>(), j["hex"]["mean_scaled_jacobian"].get<double>(), 1e-9);
-  // Box targets by default; cube ones only as the fallback, which the report names.
-  EXPECT_EQ(j["hex"]["targets"], j["hex"]["cube_targets_tried"].get<bool>() ? "cube" : "box");
+  // Box targets by default; cube ones only in the fallback, which the report names and counts.
+  const int cube_hexes = j["hex"]["cube_target_hexes"];
+  EXPECT_EQ(j["hex"]["targets"], cube_hexes == 0 ? "box" : cube_hexes == j["hex"]["cells"] ? "cube" : "mixed");
+  EXPECT_EQ(j["hex"]["cube_targets_tried"].get<bool>(), j["hex"]["cube_fallback_runs"].get<int>() > 0);
+  if (cube_hexes > 0) {
+    EXPECT_TRUE(j["hex"]["cube_targets_tried"].get<bool>());
+  }
   const auto c = run_polyhex("--quiet hex " + dir + "/sphere.off -o " + dir + "/cubes.vtu --corners 8 --cells 2000 --cube-targets --report " +
                              dir + "/cubes.json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto jc = nlohmann::json::parse(test::read_file(dir + "/cubes.json"));
   EXPECT_EQ(jc["hex"]["targets"], "cube");
+  EXPECT_EQ(jc["hex"]["cube_target_hexes"], jc["hex"]["cells"]);
   EXPECT_FALSE(jc["hex"]["cube_targets_tried"].get<bool>());
   EXPECT_EQ(jc["hex"]["cells"], j["hex"]["cells"]) << "the targets change where the vertices go, not the hexes";
   EXPECT_EQ(jc["hex"]["inverted"], 0);

@@ -62,6 +62,41 @@ TEST(UntangleHexes, GradedBoxGridStaysWhereItIs) {
   EXPECT_GT((cubes.V - before.V).cwiseAbs().maxCoeff(), 0.01) << "cube targets move the thin layers";
 }
 
+TEST(UntangleHexes, PerHexTargetsAimEachHexAtItsOwn) {
+  // The graded grid above with Cube targets flagged on the two thin layers at the top only.
+  const int n = 6;
+  HexMesh grid = test::hex_grid(n);
+  const double z[] = {0, 0.25, 0.5, 1.5, 2.5, 2.75, 3};
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) grid.V(v, 2) = z[static_cast<int>(std::lround(grid.V(v, 2)))];
+  const HexMesh before = grid;
+  HexTargets top(HexTarget::Box);
+  top.cube.assign(static_cast<size_t>(grid.H.rows()), 0);
+  for (Eigen::Index h = 0; h < grid.H.rows(); ++h) {
+    double low = 3;
+    for (int k = 0; k < 8; ++k) low = std::min(low, grid.V(grid.H(h, k), 2));
+    top.cube[static_cast<size_t>(h)] = low >= 2.5;
+  }
+  untangle_hexes(grid, boundary_fixed(n), {}, top);
+  // How far the vertices of the planes z = a moved up or down at most.
+  auto moved = [&](const HexMesh& m, double a) {
+    double d = 0;
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+      if (before.V(v, 2) == a) d = std::max(d, std::abs(m.V(v, 2) - a));
+    return d;
+  };
+  EXPECT_GT(moved(grid, 2.75), 0.01) << "the flagged layers aim at cubes: they thicken";
+  EXPECT_LT(moved(grid, 0.25), 0.2 * moved(grid, 2.75)) << "the boxes at the other end change less";
+  EXPECT_GT(scaled_jacobians(grid).minCoeff(), 0);
+  // All hexes flagged is Cube, bit for bit.
+  HexMesh flagged = before, cubes = before;
+  std::fill(top.cube.begin(), top.cube.end(), 1);
+  untangle_hexes(flagged, boundary_fixed(n), {}, top);
+  untangle_hexes(cubes, boundary_fixed(n), {}, HexTarget::Cube);
+  EXPECT_TRUE(flagged.V == cubes.V);
+  top.cube.pop_back();
+  EXPECT_THROW(untangle_hexes(flagged, boundary_fixed(n), {}, top), InvalidInput);
+}
+
 TEST(UntangleHexes, FoldedInteriorIsUntangledWithTheBoundaryFixed) {
   const int n = 4;
   HexMesh grid = test::hex_grid(n);
