@@ -140,7 +140,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                     {"folded_corners_at_end", r.folded_quad_corners}}},
                   {"smoothing_moves", r.smoothing_moves},
                   {"released_surface_vertices", r.released_vertices},
-                  {"sliding", {{"rounds", opt.sliding.rounds}, {"reverted_vertices", r.sliding.reverted}, {"undone", r.sliding.undone}}}}},
+                  {"sliding", {{"rounds", opt.sliding.rounds}, {"reverted_vertices", r.sliding.reverted}, {"undone", r.sliding.undone}}},
+                  {"polish", {{"iterations", opt.polish_iterations}, {"kept", r.polish_kept}}}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},
@@ -153,6 +154,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"hex_quad_untangling", r.seconds_quad_untangling},
                   {"hex_untangling", r.seconds_untangle_hexes},
                   {"hex_sliding", r.seconds_sliding},
+                  {"hex_polish", r.seconds_polish},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             report["volume_map"]["inverted_after_quantization"] = r.inverted_after_quantization;

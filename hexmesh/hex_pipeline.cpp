@@ -211,6 +211,23 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       ++r.last_unfoldings_kept;
     }
     r.seconds_quad_untangling += seconds_since(t_last);
+    // The untanglings above stop once no corner is inverted, with eps still large against the
+    // least corners' det J; the sliding runs a sharp barrier but moves the surface vertices under
+    // its guards. A last L-BFGS run with a sharp barrier (eps 1e-6) moves the free vertices off
+    // the nearly flat corners that are left; kept unless it inverts hexes.
+    if (opt.polish_iterations > 0) {
+      const auto t_polish = std::chrono::steady_clock::now();
+      UntangleOptions polish = hex_untangle;
+      polish.max_outer = 1;
+      polish.max_inner = opt.polish_iterations;
+      polish.initial_eps = 1e-6;
+      const Eigen::MatrixX3d kept = r.hexes.hex.V;
+      const auto inverted_before = (scaled_jacobians(r.hexes.hex).array() <= 0).count();
+      untangle_hexes(r.hexes.hex, roles, polish, target);
+      r.polish_kept = (scaled_jacobians(r.hexes.hex).array() <= 0).count() <= inverted_before;
+      if (!r.polish_kept) r.hexes.hex.V = kept;
+      r.seconds_polish = seconds_since(t_polish);
+    }
   };
   const bool fallback = opt.cube_fallback && opt.target == HexTarget::Box;
   const HexPipelineResult unfinished = fallback ? r : HexPipelineResult{};

@@ -72,6 +72,13 @@ struct HexPipelineOptions {
   /// 14,080 hexes aim at cubes), fandisk 0.007 / 0.859 against 0.027 / 0.821 (410 of 11,988), none
   /// inverted. With 2 rings (75 hexes) fandisk kept its inverted hex.
   int cube_fallback_rings = 4;
+  /// L-BFGS iterations of the last untangling of the free vertices, with a sharp barrier, after
+  /// all the others (0: none). At 10,000 cells (bench/hex.md), min / mean scaled Jacobian / hexes
+  /// below 0.3, without -> with: goathead 0.000 / 0.877 / 333 -> 0.033 / 0.895 / 185, rockerarm
+  /// 0.078 / 0.850 / 154 -> 0.089 / 0.854 / 99, fandisk 0.007 / 0.859 / 259 -> 0.007 / 0.872 /
+  /// 221, spot 0.301 / 0.931 / 0 -> 0.306 / 0.937 / 0, bunny 0.017 / 0.879 / 356 -> 0.015 /
+  /// 0.881 / 347.
+  int polish_iterations = 200;
 };
 
 struct HexPipelineResult {
@@ -96,6 +103,8 @@ struct HexPipelineResult {
   HexUntangling sliding;          ///< of slide_hexes(), after the untangling
   double seconds_untangle_hexes = 0;  ///< untangle_hexes() of the padded mesh
   double seconds_sliding = 0;         ///< slide_hexes()
+  bool polish_kept = false;           ///< the last untangling (polish_iterations) was kept
+  double seconds_polish = 0;
   int released_vertices = 0;       ///< surface vertices freed to untangle hexes that stayed inverted
   int smoothing_moves = 0;
   Eigen::VectorXd scaled_jacobian;   ///< per hex

@@ -51,7 +51,7 @@ void expect_fits_the_surface(const TriMesh& s, const HexPipelineResult& r, doubl
   EXPECT_EQ(r.volume.untangle_iterations > 0, r.volume.inverted_before > 0);
   // The last unfoldings are kept only where they leave fewer hexes inverted.
   EXPECT_LE(r.last_unfolding_inverted[1], r.last_unfolding_inverted[0]);
-  EXPECT_EQ(r.last_unfolding_inverted[1], r.quality.inverted);
+  EXPECT_GE(r.last_unfolding_inverted[1], r.quality.inverted) << "the polish after them inverts no hex";
   EXPECT_EQ(r.last_unfoldings_kept > 0, r.last_unfolding_inverted[1] < r.last_unfolding_inverted[0]);
 }
 
@@ -82,6 +82,15 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_GT(r.quality.mean, 0.9);   // measured 0.949 (0.917 before the boundary quads were smoothed)
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
+
+  // The same without the last, sharp-barrier untangling: it raised the mean and inverted nothing.
+  HexPipelineOptions rough = opt;
+  rough.polish_iterations = 0;
+  const HexPipelineResult unpolished = hex_pipeline(sphere, 0, rough);
+  summary("sphere without the polish", sphere, unpolished);
+  EXPECT_TRUE(r.polish_kept);
+  EXPECT_GT(r.quality.mean, unpolished.quality.mean);
+  EXPECT_LE(r.quality.inverted, unpolished.quality.inverted);
 
   // The same without sliding: sliding raised the mean, inverted nothing, kept the minimum.
   opt.sliding.rounds = 0;
