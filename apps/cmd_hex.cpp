@@ -141,7 +141,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"smoothing_moves", r.smoothing_moves},
                   {"released_surface_vertices", r.released_vertices},
                   {"sliding", {{"rounds", opt.sliding.rounds}, {"reverted_vertices", r.sliding.reverted}, {"undone", r.sliding.undone}}},
-                  {"polish", {{"iterations", opt.polish_iterations}, {"kept", r.polish_kept}}}}},
+                  {"polish", {{"iterations", opt.polish_iterations}, {"put_back_vertices", r.polish_put_back}}}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},

@@ -36,6 +36,12 @@ int inverted_corners(const HexMesh& m) {
   return count;
 }
 
+// Hex h ends below both its scaled Jacobian before and floor, or inverted where it was not.
+bool is_harmed(const HexMesh& m, Eigen::Index h, const Eigen::VectorXd& before, double floor) {
+  const double sj = hex_sj(m, static_cast<int>(h));
+  return (sj < before[h] && sj < floor) || (sj <= 0 && before[h] > 0);
+}
+
 double min_sj(const HexMesh& m, const std::vector<int>& hexes) {
   double q = 1;
   for (int h : hexes) q = std::min(q, hex_sj(m, h));
@@ -214,6 +220,51 @@ HexUntangling untangle_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles
   return untangle_corners(mesh, fixed, opt, nullptr, target);
 }
 
+int put_back_harmed(HexMesh& mesh, const std::vector<VertexRole>& roles, const Eigen::MatrixX3d& origin,
+                    const Eigen::VectorXd& before, const PutBackOptions& opt) {
+  check_roles("put_back_harmed", roles, mesh);
+  if (origin.rows() != mesh.V.rows() || before.size() != mesh.H.rows())
+    throw InvalidInput("put_back_harmed: " + std::to_string(origin.rows()) + " positions and " +
+                       std::to_string(before.size()) + " scaled Jacobians for " + std::to_string(mesh.V.rows()) +
+                       " vertices and " + std::to_string(mesh.H.rows()) + " hexes");
+  int put_back = 0;
+  std::vector<VertexRole> held = roles;
+  for (int pass = 0; pass < opt.passes; ++pass) {
+    int reverted = 0;
+    for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
+      if (is_harmed(mesh, h, before, opt.floor))
+        for (int k = 0; k < 8; ++k) {
+          const int v = mesh.H(h, k);
+          if (mesh.V.row(v) != origin.row(v)) {
+            mesh.V.row(v) = origin.row(v), ++reverted;
+            held[v] = VertexRole::Fixed;
+          }
+        }
+    if (reverted == 0) break;
+    put_back += reverted;
+    untangle_hexes(mesh, held, opt.follow, opt.target);
+  }
+  // Then the hexes still harmed go back whole, and so do those that this harms in turn: at worst
+  // everything is back where it was, where no hex is harmed.
+  const auto hexes = vertex_hexes(mesh);
+  std::vector<int> check(mesh.H.rows());
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h) check[h] = static_cast<int>(h);
+  while (!check.empty()) {
+    std::set<int> next;
+    for (int h : check)
+      if (is_harmed(mesh, h, before, opt.floor))
+        for (int k = 0; k < 8; ++k) {
+          const int v = mesh.H(h, k);
+          if (mesh.V.row(v) == origin.row(v)) continue;
+          mesh.V.row(v) = origin.row(v);
+          ++put_back;
+          next.insert(hexes[v].begin(), hexes[v].end());
+        }
+    check.assign(next.begin(), next.end());
+  }
+  return put_back;
+}
+
 HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
                           const SlidingOptions& opt) {
   check_roles("slide_hexes", roles, mesh);
@@ -295,47 +346,10 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
   // Putting the sliding vertices back on a curved surface can fold a thin padding hex the slide
   // had shaped: the vertices of hexes that end worse than they were and worse than opt.floor
   // (harmed) go back where they were and stay there while the others follow.
-  const Eigen::VectorXd before = scaled_jacobians(HexMesh{origin, mesh.H});
   // (A tolerance of 0.02 on "worse" raised the mean of goathead 0.780 -> 0.786, horse 0.759 ->
   // 0.761, and lowered spot's minimum 0.130 -> 0.122: not taken.)
-  auto harmed = [&](Eigen::Index h) {
-    const double sj = hex_sj(mesh, static_cast<int>(h));
-    return (sj < before[h] && sj < opt.floor) || (sj <= 0 && before[h] > 0);
-  };
-  std::vector<VertexRole> held = roles;
-  for (int pass = 0; pass < opt.revert_passes; ++pass) {
-    int reverted = 0;
-    for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-      if (harmed(h))
-        for (int k = 0; k < 8; ++k) {
-          const int v = mesh.H(h, k);
-          if (mesh.V.row(v) != origin.row(v)) {
-            mesh.V.row(v) = origin.row(v), ++reverted;
-            held[v] = VertexRole::Fixed;
-          }
-        }
-    if (reverted == 0) break;
-    out.reverted += reverted;
-    untangle_hexes(mesh, held, follow, opt.target);
-  }
-  // Then the hexes still harmed go back whole, and so do those that this harms in turn: at worst
-  // everything is back where it was, where no hex is harmed.
-  const auto hexes = vertex_hexes(mesh);
-  std::vector<int> check(mesh.H.rows());
-  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h) check[h] = static_cast<int>(h);
-  while (!check.empty()) {
-    std::set<int> next;
-    for (int h : check)
-      if (harmed(h))
-        for (int k = 0; k < 8; ++k) {
-          const int v = mesh.H(h, k);
-          if (mesh.V.row(v) == origin.row(v)) continue;
-          mesh.V.row(v) = origin.row(v);
-          ++out.reverted;
-          next.insert(hexes[v].begin(), hexes[v].end());
-        }
-    check.assign(next.begin(), next.end());
-  }
+  const Eigen::VectorXd before = scaled_jacobians(HexMesh{origin, mesh.H});
+  out.reverted += put_back_harmed(mesh, roles, origin, before, {opt.floor, opt.revert_passes, follow, opt.target});
   // A slide that lowers the mean scaled Jacobian (it shapes the corner tets, not the scaled
   // Jacobian itself: on horse the mean went from 0.756 to 0.744) is undone.
   if (scaled_jacobians(mesh).mean() < before.mean()) {

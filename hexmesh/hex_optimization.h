@@ -100,6 +100,25 @@ struct SlidingOptions {
   HexTargets target;  ///< of the slides and the untangles
 };
 
+struct PutBackOptions {
+  double floor = 0.3;         ///< a hex below its scaled Jacobian before counts as harmed below this
+  int passes = 2;             ///< rounds of putting back and holding, each followed by untangle_hexes()
+  UntangleOptions follow;     ///< of those untangles
+  HexTargets target;
+};
+
+/// After a move of the vertices from `origin`: the vertices of every hex harmed by it (its scaled
+/// Jacobian now below both `before[h]`, its scaled Jacobian at `origin`, and opt.floor, or
+/// inverted where it was not) go back to `origin` and are held (Fixed) while untangle_hexes() lets
+/// the others follow, up to opt.passes times; then every vertex of a hex still harmed goes back,
+/// and so on for the hexes this harms in turn, until none is (at worst all are back). So no hex
+/// ends below both its scaled Jacobian at `origin` and opt.floor.
+/// @param roles  #V, the roles of the follow-up untangles before holding
+/// @return the vertices put back
+/// @throws InvalidInput if roles or origin do not have #V rows or before #H entries
+int put_back_harmed(HexMesh& mesh, const std::vector<VertexRole>& roles, const Eigen::MatrixX3d& origin,
+                    const Eigen::VectorXd& before, const PutBackOptions& opt = {});
+
 /// untangle_hexes() with the boundary sliding: OnSurface vertices move in the tangent plane of the
 /// surface triangle closest to them, Fixed ones with exactly two Fixed neighbours on the boundary
 /// (on a polycube edge) along the line of those two, other Fixed ones stay. After each slide the

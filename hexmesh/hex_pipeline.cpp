@@ -214,18 +214,23 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     // The untanglings above stop once no corner is inverted, with eps still large against the
     // least corners' det J; the sliding runs a sharp barrier but moves the surface vertices under
     // its guards. A last L-BFGS run with a sharp barrier (eps 1e-6) moves the free vertices off
-    // the nearly flat corners that are left; kept unless it inverts hexes.
+    // the nearly flat corners that are left; the vertices of the hexes it takes below the lowest
+    // scaled Jacobian of the mesh before (or below the sliding's floor when all were above it) go
+    // back and the others polish again (put_back_harmed()), so the minimum never falls. (With the
+    // sliding's floor alone on every hex, armadillo at 10,000 cells put back 2,630 of 16,140
+    // vertices and kept none of the gain: mean 0.752 with or without the polish, 0.770 with no
+    // guard, its minimum 0.042 -> 0.027.)
     if (opt.polish_iterations > 0) {
       const auto t_polish = std::chrono::steady_clock::now();
       UntangleOptions polish = hex_untangle;
       polish.max_outer = 1;
       polish.max_inner = opt.polish_iterations;
       polish.initial_eps = 1e-6;
-      const Eigen::MatrixX3d kept = r.hexes.hex.V;
-      const auto inverted_before = (scaled_jacobians(r.hexes.hex).array() <= 0).count();
+      const Eigen::MatrixX3d origin = r.hexes.hex.V;
+      const Eigen::VectorXd before = scaled_jacobians(r.hexes.hex);
       untangle_hexes(r.hexes.hex, roles, polish, target);
-      r.polish_kept = (scaled_jacobians(r.hexes.hex).array() <= 0).count() <= inverted_before;
-      if (!r.polish_kept) r.hexes.hex.V = kept;
+      const double floor = std::min(before.minCoeff(), opt.sliding.floor);
+      r.polish_put_back = put_back_harmed(r.hexes.hex, roles, origin, before, {floor, 2, polish, target});
       r.seconds_polish = seconds_since(t_polish);
     }
   };

@@ -103,7 +103,7 @@ struct HexPipelineResult {
   HexUntangling sliding;          ///< of slide_hexes(), after the untangling
   double seconds_untangle_hexes = 0;  ///< untangle_hexes() of the padded mesh
   double seconds_sliding = 0;         ///< slide_hexes()
-  bool polish_kept = false;           ///< the last untangling (polish_iterations) was kept
+  int polish_put_back = 0;            ///< vertices of hexes the last untangling harmed, put back (put_back_harmed())
   double seconds_polish = 0;
   int released_vertices = 0;       ///< surface vertices freed to untangle hexes that stayed inverted
   int smoothing_moves = 0;

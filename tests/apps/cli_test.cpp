@@ -257,7 +257,7 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   const int cube_hexes = j["hex"]["cube_target_hexes"];
   EXPECT_EQ(j["hex"]["targets"], cube_hexes == 0 ? "box" : cube_hexes == j["hex"]["cells"] ? "cube" : "mixed");
   EXPECT_EQ(j["hex"]["cube_targets_tried"].get<bool>(), j["hex"]["cube_fallback_runs"].get<int>() > 0);
-  EXPECT_TRUE(j["hex"]["polish"]["kept"].is_boolean());
+  EXPECT_GE(j["hex"]["polish"]["put_back_vertices"].get<int>(), 0);
   if (cube_hexes > 0) {
     EXPECT_TRUE(j["hex"]["cube_targets_tried"].get<bool>());
   }

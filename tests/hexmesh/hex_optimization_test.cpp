@@ -116,6 +116,31 @@ TEST(UntangleHexes, FoldedInteriorIsUntangledWithTheBoundaryFixed) {
   }
 }
 
+TEST(PutBackHarmed, OnlyTheHexesMadeWorseGoBack) {
+  // Two interior vertices with no hex in common: b moves back onto the grid (its hexes improve),
+  // a moves off it (its hexes, perfect before, get worse).
+  const int n = 4;
+  const HexMesh grid = test::hex_grid(n);
+  const int a = vertex(n, 1, 1, 1), b = vertex(n, 3, 3, 3);
+  HexMesh mesh = grid;
+  mesh.V.row(b) += Eigen::RowVector3d(0.3, -0.2, 0.1);
+  const Eigen::MatrixX3d origin = mesh.V;
+  const Eigen::VectorXd before = scaled_jacobians(mesh);
+  mesh.V.row(b) = grid.V.row(b);
+  mesh.V.row(a) += Eigen::RowVector3d(0.4, 0.3, -0.2);
+  PutBackOptions opt;
+  opt.floor = 0.99;
+  opt.passes = 0;
+  EXPECT_EQ(put_back_harmed(mesh, boundary_fixed(n), origin, before, opt), 1);
+  EXPECT_TRUE(mesh.V.row(a) == origin.row(a));
+  EXPECT_TRUE(mesh.V.row(b) == grid.V.row(b));
+  // With a floor below what the move left, nothing counts as harmed.
+  mesh.V.row(a) += Eigen::RowVector3d(0.1, 0, 0);
+  opt.floor = 0.5;
+  EXPECT_EQ(put_back_harmed(mesh, boundary_fixed(n), origin, before, opt), 0);
+  EXPECT_THROW(put_back_harmed(mesh, boundary_fixed(n), origin, before.head(3), opt), InvalidInput);
+}
+
 TEST(UntangleHexes, RejectsRolesOfTheWrongSize) {
   HexMesh grid = test::hex_grid(2);
   EXPECT_THROW(untangle_hexes(grid, std::vector<VertexRole>(3, VertexRole::Free)), InvalidInput);

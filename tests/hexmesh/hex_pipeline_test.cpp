@@ -83,14 +83,15 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
 
-  // The same without the last, sharp-barrier untangling: it raised the mean and inverted nothing.
+  // The same without the last, sharp-barrier untangling: it raised the mean, inverted nothing and
+  // lowered no hex below the floor.
   HexPipelineOptions rough = opt;
   rough.polish_iterations = 0;
   const HexPipelineResult unpolished = hex_pipeline(sphere, 0, rough);
   summary("sphere without the polish", sphere, unpolished);
-  EXPECT_TRUE(r.polish_kept);
   EXPECT_GT(r.quality.mean, unpolished.quality.mean);
   EXPECT_LE(r.quality.inverted, unpolished.quality.inverted);
+  EXPECT_GE(r.quality.min, std::min(unpolished.quality.min, opt.sliding.floor));
 
   // The same without sliding: sliding raised the mean, inverted nothing, kept the minimum.
   opt.sliding.rounds = 0;
