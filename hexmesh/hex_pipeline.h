@@ -73,11 +73,12 @@ struct HexPipelineOptions {
   /// inverted. With 2 rings (75 hexes) fandisk kept its inverted hex.
   int cube_fallback_rings = 4;
   /// L-BFGS iterations of the last untangling of the free vertices, with a sharp barrier, after
-  /// all the others (0: none). At 10,000 cells (bench/hex.md), min / mean scaled Jacobian / hexes
-  /// below 0.3, without -> with: goathead 0.000 / 0.877 / 333 -> 0.033 / 0.895 / 185, rockerarm
-  /// 0.078 / 0.850 / 154 -> 0.089 / 0.854 / 99, fandisk 0.007 / 0.859 / 259 -> 0.007 / 0.872 /
-  /// 221, spot 0.301 / 0.931 / 0 -> 0.306 / 0.937 / 0, bunny 0.017 / 0.879 / 356 -> 0.015 /
-  /// 0.881 / 347.
+  /// all the others (0: none). At 10,000 cells (bench/hex.md), min / mean scaled Jacobian without
+  /// (b23e53a; bunny and fandisk 47b05bd) -> with (ae03fdd): goathead 0.000 / 0.877 -> 0.033 /
+  /// 0.895, kitten 0.034 / 0.915 -> 0.034 / 0.926, armadillo 0.042 / 0.752 -> 0.042 / 0.768,
+  /// rockerarm 0.078 / 0.850 -> 0.089 / 0.854, spot 0.301 / 0.931 -> 0.306 / 0.937, fandisk
+  /// 0.007 / 0.859 -> 0.007 / 0.872; hexes below 0.3 on goathead 333 -> 185, rockerarm 154 -> 99
+  /// (a7753f3, before the put-back).
   int polish_iterations = 200;
 };
 

@@ -45,13 +45,20 @@ TEST(UntangleHexes, PerfectGridStaysPerfect) {
   EXPECT_GE(scaled_jacobians(grid).minCoeff(), 1 - 1e-9);
 }
 
-TEST(UntangleHexes, GradedBoxGridStaysWhereItIs) {
-  // Layers a quarter as thick as wide at both ends, as a padding layer is: every corner already is
-  // the corner of its hex's own box, the energy's minimum; cube targets would thicken them.
-  const int n = 6;
-  HexMesh grid = test::hex_grid(n);
+// test::hex_grid(6) with layers a quarter as thick as wide at both ends (z = 0, 0.25, 0.5, 1.5,
+// 2.5, 2.75, 3), as a padding layer is.
+HexMesh graded_grid() {
+  HexMesh grid = test::hex_grid(6);
   const double z[] = {0, 0.25, 0.5, 1.5, 2.5, 2.75, 3};
   for (Eigen::Index v = 0; v < grid.V.rows(); ++v) grid.V(v, 2) = z[static_cast<int>(std::lround(grid.V(v, 2)))];
+  return grid;
+}
+
+TEST(UntangleHexes, GradedBoxGridStaysWhereItIs) {
+  // Every corner already is the corner of its hex's own box, the energy's minimum; cube targets
+  // would thicken the thin layers.
+  const int n = 6;
+  HexMesh grid = graded_grid();
   const HexMesh before = grid;
   const HexUntangling u = untangle_hexes(grid, boundary_fixed(n));
   EXPECT_EQ(u.inverted_after, 0);
@@ -63,11 +70,9 @@ TEST(UntangleHexes, GradedBoxGridStaysWhereItIs) {
 }
 
 TEST(UntangleHexes, PerHexTargetsAimEachHexAtItsOwn) {
-  // The graded grid above with Cube targets flagged on the two thin layers at the top only.
+  // The graded grid with Cube targets flagged on the two thin layers at the top only.
   const int n = 6;
-  HexMesh grid = test::hex_grid(n);
-  const double z[] = {0, 0.25, 0.5, 1.5, 2.5, 2.75, 3};
-  for (Eigen::Index v = 0; v < grid.V.rows(); ++v) grid.V(v, 2) = z[static_cast<int>(std::lround(grid.V(v, 2)))];
+  HexMesh grid = graded_grid();
   const HexMesh before = grid;
   HexTargets top(HexTarget::Box);
   top.cube.assign(static_cast<size_t>(grid.H.rows()), 0);
