@@ -9,8 +9,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -104,24 +102,6 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
   return ref;
 }
 
-// The cube root of x > 0: the exponent divided by 3 in the bits (a first guess within a few
-// percent), then three Halley steps, each cubing the error; within 1e-15 of std::cbrt, in 7 ns
-// against its 15 here (std::cbrt with its frexp and scalbn was 18% of the samples of a whole
-// `polyhex hex` run on spot). Zero, subnormal, infinite and NaN arguments go to std::cbrt.
-double positive_cbrt(double x) {
-  if (!(x >= std::numeric_limits<double>::min() && x <= std::numeric_limits<double>::max())) return std::cbrt(x);
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &x, sizeof bits);
-  bits = bits / 3 + 0x2A9F7893782DA1CEull;
-  double y = 0;
-  std::memcpy(&y, &bits, sizeof y);
-  for (int step = 0; step < 3; ++step) {
-    const double y3 = y * y * y;
-    y *= (y3 + 2 * x) / (2 * y3 + x);
-  }
-  return y;
-}
-
 // The terms of tets [begin, end): E, min det J, count of det J <= 0, and dE/dX into *grad.
 struct Partial {
   double E = 0, dmin = std::numeric_limits<double>::infinity();
@@ -147,7 +127,7 @@ void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const RowsX3d& 
     double root = 0;
     const double c = untangle_chi(D, eps, &root);
     const double dc = c / root;  // d chi / d D
-    const double cr = positive_cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
+    const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
     const double tr = J.squaredNorm();
     const double f = tr * c23;
     const double g = (D * D + 1) / c;
