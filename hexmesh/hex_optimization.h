@@ -51,7 +51,7 @@ enum class HexTarget {
   /// grid hexes are boxes of the map's aspect (padding hexes a quarter as thick as wide). At 10,000
   /// cells (bench/hex.md) the mean scaled Jacobian rose on all eleven meshes against Cube, by
   /// 0.001 (two-torus) to 0.111 (rockerarm), and bunny and fandisk ended with one inverted hex
-  /// (where hex_pipeline() falls back to Cube).
+  /// (where hex_pipeline() runs again with Cube targets around them, HexTargets).
   Box,
   Cube,  ///< the corner of the cube of the hex's mean edge length
 };
