@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <iomanip>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -14,8 +16,11 @@ namespace polyhex::app {
 
 namespace {
 
-void write_keep(const std::string& dir, const HexPipelineResult& r) {
+void write_keep(const std::string& dir, const HexPipelineResult& r, const TriMesh& surface) {
   write_surface_stage(dir, r.surface);
+  // Where the hex boundary leaves the input surface, over the bounding-box diagonal.
+  write_vtp(dir + "/surface_distance.vtp", surface.V, surface.F,
+            {{"distance_to_hex_relative", r.fidelity.surface_distance / bounding_box_diagonal(surface.V), false}}, {});
   VolumeMesh tets = volume_mesh(r.volume.tets);
   tets.point_data.push_back({"polycube", r.volume.image, false});
   tets.cell_data.push_back({"region", r.volume.region.cast<double>(), true});
@@ -24,6 +29,13 @@ void write_keep(const std::string& dir, const HexPipelineResult& r) {
   VolumeMesh grid = volume_mesh(r.hexes.grid);
   grid.point_data.push_back({"solid", r.hexes.hex.V.topRows(r.hexes.grid.V.rows()), false});
   write_volume_mesh(dir + "/grid.vtu", grid);
+}
+
+// "3.2%" (one decimal).
+std::string percent(double fraction) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100 * fraction << "%";
+  return out.str();
 }
 
 nlohmann::json quad_untangling_json(const QuadUntangling& u) {
@@ -50,7 +62,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--corners", args->corners, "corner budget of the polycube")->capture_default_str()->check(CLI::Range(8, 100000));
   auto* cells = sub->add_option("--cells", args->cells, "about this many hexes")->capture_default_str()->check(CLI::Range(1, 50000000));
   sub->add_option("--size", args->size, "hex edge length, in input units")->excludes(cells)->check(CLI::PositiveNumber);
-  sub->add_option("--keep", args->keep, "also write domain.vtp, surface_map.vtp, tets.vtu, grid.vtu and report.json here");
+  sub->add_option("--keep", args->keep, "also write domain.vtp, surface_map.vtp, tets.vtu, grid.vtu, surface_distance.vtp and report.json here");
   sub->add_option("--report", args->report, "write the report (JSON) here");
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
   sub->add_flag("--strict-corners", args->strict_corners,
@@ -99,6 +111,16 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             if (r.volume.inverted_after > 0)
               progress.warn(std::to_string(r.volume.inverted_after) + " of " + std::to_string(r.volume.tets.T.rows()) +
                             " image tets of the volume map stay inverted (see the hex quality report)");
+            if (r.hausdorff_relative > 2 * opt.fidelity_tolerance) {
+              const Eigen::Vector3d& p = r.fidelity.farthest;
+              std::ostringstream where;
+              where << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+              progress.warn("the hex boundary leaves the surface by up to " + percent(r.hausdorff_relative) +
+                            " of its diagonal, at " + where.str() + "; " + percent(r.fidelity.far_area_fraction) +
+                            " of the surface area is farther than " + percent(opt.fidelity_tolerance) +
+                            ": thin parts the polycube does not resolve get few hexes (--keep DIR writes "
+                            "surface_distance.vtp to see where; more --corners or --cells may help)");
+            }
             progress.stage("write");
             VolumeMesh hex = volume_mesh(r.hexes.hex);
             hex.cell_data.push_back({"scaled_jacobian", r.scaled_jacobian, false});
@@ -117,7 +139,11 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 {"hex",
                  {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
-                  {"hausdorff_relative", r.hausdorff_relative}, {"padding", opt.padding},
+                  {"hausdorff_relative", r.hausdorff_relative},
+                  {"far_surface_fraction", r.fidelity.far_area_fraction},
+                  {"far_surface_tolerance_relative", opt.fidelity_tolerance},
+                  {"farthest_surface_point", {r.fidelity.farthest.x(), r.fidelity.farthest.y(), r.fidelity.farthest.z()}},
+                  {"padding", opt.padding},
                   {"targets", r.targets.all == HexTarget::Cube ? "cube" : cube_hexes > 0 ? "mixed" : "box"},
                   {"cube_target_hexes", cube_hexes}, {"cube_targets_tried", r.cube_fallback_runs > 0},
                   {"cube_fallback_runs", r.cube_fallback_runs},
@@ -161,7 +187,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             if (!args->report.empty()) write_json(args->report, report);
             if (!args->keep.empty()) {
               ensure_directory(args->keep);
-              write_keep(args->keep, r);
+              write_keep(args->keep, r, in.surface);
               write_json(args->keep + "/report.json", report);
             }
             progress.done();

@@ -6,6 +6,7 @@ add_library(polyhex_hexmesh
   hex_optimization.cpp
   quad_smoothing.cpp
   quad_untangling.cpp
+  surface_fidelity.cpp
   hex_pipeline.cpp)
 add_library(polyhex::hexmesh ALIAS polyhex_hexmesh)
 target_link_libraries(polyhex_hexmesh PUBLIC polyhex::volume)

@@ -262,21 +262,9 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   r.folded_quad_corners = folded_quad_corners(r.hexes.hex, surface);
   r.scaled_jacobian = scaled_jacobians(r.hexes.hex);
   r.quality = quality_report(r.scaled_jacobian);
-  const Eigen::MatrixX4i B = hex_boundary(r.hexes.hex.H);
-  const TriMesh boundary = quad_triangles(r.hexes.hex.V, B);
-  // Only the boundary vertices, so interior grid vertices do not count as boundary samples.
-  std::vector<char> used(boundary.V.rows(), 0);
-  for (Eigen::Index i = 0; i < B.size(); ++i) used[B.data()[i]] = 1;
-  std::vector<int> remap(boundary.V.rows(), -1);
-  TriMesh compact;
-  int n = 0;
-  for (Eigen::Index v = 0; v < boundary.V.rows(); ++v)
-    if (used[v]) remap[v] = n++;
-  compact.V.resize(n, 3);
-  for (Eigen::Index v = 0; v < boundary.V.rows(); ++v)
-    if (used[v]) compact.V.row(remap[v]) = boundary.V.row(v);
-  compact.F = boundary.F.unaryExpr([&](int v) { return remap[v]; });
-  r.hausdorff_relative = hausdorff_distance(compact, surface) / bounding_box_diagonal(surface.V);
+  const double diagonal = bounding_box_diagonal(surface.V);
+  r.fidelity = surface_fidelity(r.hexes.hex, surface, opt.fidelity_tolerance * diagonal);
+  r.hausdorff_relative = r.fidelity.hausdorff / diagonal;
   return r;
 }
 

@@ -7,6 +7,7 @@
 #include "hexmesh/hex_quality.h"
 #include "hexmesh/quad_smoothing.h"
 #include "hexmesh/quad_untangling.h"
+#include "hexmesh/surface_fidelity.h"
 #include "surface/polycube_map.h"
 #include "volume/volume_map.h"
 
@@ -80,6 +81,9 @@ struct HexPipelineOptions {
   /// 0.007 / 0.859 -> 0.007 / 0.872; hexes below 0.3 on goathead 333 -> 185, rockerarm 154 -> 99
   /// (a7753f3, before the put-back).
   int polish_iterations = 200;
+  /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
+  /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
+  double fidelity_tolerance = 0.005;
 };
 
 struct HexPipelineResult {
@@ -111,6 +115,7 @@ struct HexPipelineResult {
   Eigen::VectorXd scaled_jacobian;   ///< per hex
   QualityReport quality;
   double hausdorff_relative = 0;     ///< hex boundary vs input surface, over the input's bounding-box diagonal
+  SurfaceFidelity fidelity;          ///< where the hex boundary leaves the surface (HexPipelineOptions::fidelity_tolerance)
   double seconds_quantize = 0, seconds_extract = 0;
   double seconds_optimize = 0;     ///< padding, untangle_hexes(), smoothing, release and sliding
   HexTargets targets;             ///< of the mesh returned

@@ -235,7 +235,16 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(j["volume_map"]["inverted_tets"], 0);
   for (const char* key : {"min_scaled_jacobian", "mean_scaled_jacobian", "inverted", "hausdorff_relative"})
     EXPECT_TRUE(j["hex"].contains(key)) << key;
-  for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "report.json"}) EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
+  for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "surface_distance.vtp", "report.json"})
+    EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
+  EXPECT_NE(test::read_file(dir + "/keep/surface_distance.vtp").find("distance_to_hex_relative"), std::string::npos);
+  // Where the boundary leaves the surface: a vertex of the unit sphere, and a share of its area.
+  const double far = j["hex"]["far_surface_fraction"];
+  EXPECT_GE(far, 0);
+  EXPECT_LE(far, 1);
+  const auto p = j["hex"]["farthest_surface_point"];
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_NEAR(Eigen::Vector3d(p[0], p[1], p[2]).norm(), 1, 1e-6);
   const VolumeMesh tets = read_volume_mesh(dir + "/keep/tets.vtu");
   ASSERT_FALSE(tets.point_data.empty());
   EXPECT_EQ(tets.point_data[0].name, "polycube");
