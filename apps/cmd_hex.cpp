@@ -111,15 +111,16 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             if (r.volume.inverted_after > 0)
               progress.warn(std::to_string(r.volume.inverted_after) + " of " + std::to_string(r.volume.tets.T.rows()) +
                             " image tets of the volume map stay inverted (see the hex quality report)");
-            if (r.hausdorff_relative > 2 * opt.fidelity_tolerance) {
+            const double farthest = r.fidelity.surface_distance.maxCoeff() / bounding_box_diagonal(in.surface.V);
+            if (farthest > 2 * opt.fidelity_tolerance) {
               const Eigen::Vector3d& p = r.fidelity.farthest;
               std::ostringstream where;
               where << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-              progress.warn("the hex boundary leaves the surface by up to " + percent(r.hausdorff_relative) +
-                            " of its diagonal, at " + where.str() + "; " + percent(r.fidelity.far_area_fraction) +
+              progress.warn("the surface is up to " + percent(farthest) + " of its diagonal away from the hex boundary, at " +
+                            where.str() + "; " + percent(r.fidelity.far_area_fraction) +
                             " of the surface area is farther than " + percent(opt.fidelity_tolerance) +
-                            ": thin parts the polycube does not resolve get few hexes (--keep DIR writes "
-                            "surface_distance.vtp to see where; more --corners or --cells may help)");
+                            ": thin parts that have no part of the polycube of their own get few hexes, whose flat "
+                            "boundary cuts them off (--keep DIR writes surface_distance.vtp to see where)");
             }
             progress.stage("write");
             VolumeMesh hex = volume_mesh(r.hexes.hex);
