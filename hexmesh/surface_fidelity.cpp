@@ -1,5 +1,7 @@
 #include "surface_fidelity.h"
 
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
