@@ -116,9 +116,4 @@ Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMe
   return d;
 }
 
-double hausdorff_distance(const TriMesh& a, const TriMesh& b) {
-  if (a.F.rows() == 0 || b.F.rows() == 0) return std::numeric_limits<double>::infinity();
-  return std::max(distances_to_surface(a.V, b).maxCoeff(), distances_to_surface(b.V, a).maxCoeff());
-}
-
 }  // namespace polyhex

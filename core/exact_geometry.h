@@ -21,10 +21,6 @@ struct SelfIntersectionOptions {
 /// Exact predicates; pairs sorted.
 std::vector<std::pair<int, int>> self_intersecting_pairs(const TriMesh& mesh, const SelfIntersectionOptions& opt = {});
 
-/// Symmetric Hausdorff distance between two triangle surfaces, measured from the vertices of each
-/// to the triangles of the other (as VTK's vtkHausdorffDistancePointSetFilter, point to cell).
-double hausdorff_distance(const TriMesh& a, const TriMesh& b);
-
 /// Distance from each point to the closest point of the surface (AABB tree).
 Eigen::VectorXd distances_to_surface(const Eigen::MatrixX3d& points, const TriMesh& surface);
 

@@ -6,7 +6,8 @@ namespace polyhex {
 
 struct SurfaceFidelity {
   /// Symmetric Hausdorff distance between the boundary quads (two triangles each) and the surface,
-  /// from the vertices of each to the triangles of the other (hausdorff_distance())
+  /// from the vertices of each to the triangles of the other (as VTK's
+  /// vtkHausdorffDistancePointSetFilter, point to cell)
   double hausdorff = 0;
   Eigen::VectorXd surface_distance;  ///< #surface.V: each surface vertex's distance to the hex boundary
   /// Share of the surface area farther than the tolerance from the hex boundary: each vertex
