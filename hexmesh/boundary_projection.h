@@ -20,6 +20,10 @@ class BoundaryProjector {
   /// `from` (on it), at the closest point of the surface among the triangles reached from the
   /// triangle under `from` through triangles within reach of it (twice the move plus the mean
   /// boundary edge), whose normal faces the side of the vertex's boundary quads.
+  /// A vertex that lands where a vertex of one of its boundary quads is (within 1e-9 of its mean
+  /// boundary edge; at a convex corner of the surface the closest point of many points is the
+  /// corner) goes back to `from`: projecting never collapses a quad edge or diagonal (fandisk at
+  /// 10,000 cells: two padding hexes with two vertices in one point, scaled Jacobian 1e30 in VTK).
   /// @param from  #mesh.V positions, on the surface for the given vertices
   /// @throws InvalidInput if the sizes are not the ones given at construction or a vertex is not
   ///         on the boundary

@@ -65,6 +65,19 @@ TEST(ProjectBack, AShortMoveEndsAtTheClosestPoint) {
   EXPECT_TRUE(s.hex.V.row(Slab::vertex(0, 0, 0)) == from.row(Slab::vertex(0, 0, 0)));
 }
 
+TEST(ProjectBack, NeverPutsAVertexOntoAnotherOfItsQuads) {
+  // Moved out past the slab's corner, a vertex next to the corner vertex has the corner as its
+  // closest surface point, where that vertex already is: it stays where it was.
+  Slab s;
+  const int corner = Slab::vertex(2, 2, 2), next = Slab::vertex(1, 2, 2);
+  const Eigen::MatrixX3d from = s.hex.V;
+  s.hex.V.row(next) << 1.2, 1.2, 0.05;
+  ASSERT_LE((SurfaceProjector(s.surface).closest(s.hex.V.row(next).transpose()) - from.row(corner).transpose()).norm(), 1e-12);
+  BoundaryProjector(s.surface, s.hex).project_back(s.hex, {next}, from);
+  EXPECT_EQ(s.hex.V.row(next), from.row(next));
+  EXPECT_EQ(s.hex.V.row(corner), from.row(corner));
+}
+
 TEST(ProjectBack, RejectsAnInteriorVertex) {
   Slab s;
   const BoundaryProjector projector(s.surface, s.hex);
