@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include <Eigen/SparseCore>
@@ -13,6 +14,8 @@
 #include "hexmesh/boundary_projection.h"
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_quality.h"
+#include "hexmesh/quad_smoothing.h"
+#include "hexmesh/surface_fidelity.h"
 
 namespace polyhex {
 namespace {
@@ -362,9 +365,19 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
 
 namespace {
 
-// One release of the region around hex `seed`; true when it lowered the inverted count (sj updated).
+// The surface's distances to the hex boundary, for ReleaseOptions::cover.
+struct Coverage {
+  const TriMesh& surface;
+  Eigen::MatrixX4i boundary;
+  Eigen::VectorXd distance;
+  double tolerance;  // ReleaseOptions::cover mean boundary edges
+};
+
+// One release of the region around hex `seed`; true when it lowered the inverted count (sj updated)
+// and, with `coverage`, uncovered no surface.
 bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const BoundaryProjector& surface, const ReleaseOptions& opt,
-                    const std::vector<std::vector<int>>& hexes, int seed, Eigen::VectorXd& sj, int& freed_count) {
+                    const std::vector<std::vector<int>>& hexes, int seed, Eigen::VectorXd& sj, int& freed_count,
+                    Coverage* coverage) {
   // The region: rings of hexes sharing a vertex, grown from the seed.
   std::vector<int> region{seed}, front{seed};
   std::vector<char> in_region(mesh.H.rows(), 0);
@@ -461,6 +474,9 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
     change += (region_sj[static_cast<Eigen::Index>(i)] <= 0) - (sj[region[i]] <= 0);
   }
   if (change >= 0) return false;
+  if (coverage && !keeps_surface_covered(coverage->boundary, mesh.V, trial.V, freed, coverage->surface,
+                                         coverage->tolerance, coverage->distance))
+    return false;
   mesh.V = std::move(trial.V);
   for (size_t i = 0; i < region.size(); ++i) sj[region[i]] = region_sj[static_cast<Eigen::Index>(i)];
   freed_count += static_cast<int>(freed.size());
@@ -478,8 +494,16 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
   if (out.inverted_before == 0) return out;
   const auto hexes = vertex_hexes(mesh);
   const BoundaryProjector projector(surface, mesh);
+  std::optional<Coverage> coverage;
+  if (opt.cover >= 0) {
+    const Eigen::MatrixX4i boundary = hex_boundary(mesh.H);
+    coverage.emplace(Coverage{surface, boundary, distances_to_surface(surface.V, quad_triangles(mesh.V, boundary)),
+                              opt.cover * mean_quad_edge(mesh.V, boundary)});
+  }
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-    if (sj[h] <= 0) out.kept = release_region(mesh, roles, projector, opt, hexes, static_cast<int>(h), sj, out.freed) || out.kept;
+    if (sj[h] <= 0)
+      out.kept = release_region(mesh, roles, projector, opt, hexes, static_cast<int>(h), sj, out.freed,
+                                coverage ? &*coverage : nullptr) || out.kept;
   out.inverted_after = static_cast<int>((sj.array() <= 0).count());
   return out;
 }

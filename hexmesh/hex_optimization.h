@@ -137,6 +137,12 @@ HexUntangling slide_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, c
 struct ReleaseOptions {
   int rings = 3;            ///< the region: the inverted hexes and this many rings of hexes around them
   double max_slide = 1.5;   ///< a freed vertex may end at most this many of its mean edge lengths from where it was
+  /// >= 0: a region is kept only if no vertex of the surface ends more than this many mean
+  /// boundary edge lengths farther from the hex boundary than it was, nor farther than the
+  /// farthest was (keeps_surface_covered()).
+  /// Horse at 10,000 cells (mean boundary edge 1.1% of the diagonal): a release slid a hoof's
+  /// vertices within max_slide and uncovered the hoof (Hausdorff 0.090 -> 0.148 of the diagonal).
+  double cover = -1;
   UntangleOptions untangle; ///< of each of the two untangles of the region
   HexTargets target;
 };

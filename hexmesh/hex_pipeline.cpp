@@ -166,6 +166,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     ReleaseOptions release;
     release.untangle = hex_untangle;
     release.target = target;
+    release.cover = opt.last_unfolding_cover;
     for (int attempt = 0; attempt < opt.release_attempts; ++attempt) {
       const Release round = release_inverted(r.hexes.hex, roles, surface, release);
       if (!round.kept) break;

@@ -55,6 +55,7 @@ struct HexPipelineOptions {
   /// (33,976 hexes): with 0, 1 inverted, min -0.080, mean 0.830, Hausdorff 0.0394 of the diagonal;
   /// with 1, 1 inverted, min -0.063, mean 0.830, Hausdorff 0.0251 (as before the last unfoldings
   /// existed). The meshes of bench/hex.md at 10,000 cells come out the same with either.
+  /// Also the releases' rule (ReleaseOptions::cover).
   double last_unfolding_cover = 1.0;
   int put_back_rings = 2;   ///< put_back_near_inverted() after untangling the smoothed mesh
   int put_back_passes = 3;  ///< each followed by untangle_hexes()

@@ -48,4 +48,34 @@ SurfaceFidelity surface_fidelity(const HexMesh& hex, const TriMesh& surface, dou
   return out;
 }
 
+bool keeps_surface_covered(const Eigen::MatrixX4i& boundary, const Eigen::MatrixX3d& before, const Eigen::MatrixX3d& after,
+                           const std::vector<int>& moved, const TriMesh& surface, double tolerance,
+                           Eigen::VectorXd& distance) {
+  std::vector<char> is_moved(static_cast<size_t>(before.rows()), 0);
+  for (int v : moved) is_moved[static_cast<size_t>(v)] = 1;
+  Eigen::AlignedBox3d changed;
+  for (Eigen::Index q = 0; q < boundary.rows(); ++q) {
+    bool touched = false;
+    for (int k = 0; k < 4; ++k) touched = touched || is_moved[static_cast<size_t>(boundary(q, k))];
+    if (!touched) continue;
+    for (int k = 0; k < 4; ++k) {
+      changed.extend(before.row(boundary(q, k)).transpose());
+      changed.extend(after.row(boundary(q, k)).transpose());
+    }
+  }
+  if (changed.isEmpty()) return true;
+  std::vector<Eigen::Index> affected;
+  for (Eigen::Index s = 0; s < surface.V.rows(); ++s)
+    if (changed.exteriorDistance(surface.V.row(s).transpose()) <= distance[s]) affected.push_back(s);
+  if (affected.empty()) return true;
+  Eigen::MatrixX3d points(static_cast<Eigen::Index>(affected.size()), 3);
+  for (size_t i = 0; i < affected.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = surface.V.row(affected[i]);
+  const Eigen::VectorXd now = distances_to_surface(points, quad_triangles(after, boundary));
+  const double farthest = distance.maxCoeff();
+  for (size_t i = 0; i < affected.size(); ++i)
+    if (now[static_cast<Eigen::Index>(i)] > std::max(distance[affected[i]] + tolerance, farthest)) return false;
+  for (size_t i = 0; i < affected.size(); ++i) distance[affected[i]] = now[static_cast<Eigen::Index>(i)];
+  return true;
+}
+
 }  // namespace polyhex

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "hexmesh/hex_extraction.h"
 #include "support/test_support.h"
 
 namespace polyhex {
@@ -42,6 +43,42 @@ TEST(SurfaceFidelity, APartCutOffIsFoundAndMeasured) {
   // Within a tolerance past the cut, no surface is far.
   EXPECT_EQ(surface_fidelity(grid, box, 0.3).far_area_fraction, 0);
   EXPECT_THROW(surface_fidelity(HexMesh{}, box, 0.1), InvalidInput);
+}
+
+Eigen::Index vertex_at(const HexMesh& m, const Eigen::RowVector3d& p) {
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    if ((m.V.row(v) - p).norm() < 1e-12) return v;
+  return -1;
+}
+
+TEST(SurfaceFidelity, AGuardAgainstUncoveringTheSurface) {
+  HexMesh grid = test::hex_grid(4);
+  grid.V /= 4;
+  const TriMesh box = test::box_surface();
+  const Eigen::MatrixX4i boundary = hex_boundary(grid.H);
+  Eigen::VectorXd distance = surface_fidelity(grid, box, 0.01).surface_distance;
+  const Eigen::VectorXd covered = distance;
+  // Sliding a vertex within the top face uncovers nothing.
+  const Eigen::Index top = vertex_at(grid, {0.5, 0.5, 1});
+  ASSERT_GE(top, 0);
+  Eigen::MatrixX3d slid = grid.V;
+  slid.row(top) << 0.55, 0.45, 1;
+  EXPECT_TRUE(keeps_surface_covered(boundary, grid.V, slid, {static_cast<int>(top)}, box, 0.01, distance));
+  EXPECT_LT(distance.maxCoeff(), 1e-12);
+  // Pulling the corner in uncovers the box's corner: refused, the distances as they were.
+  const Eigen::Index corner = vertex_at(grid, {1, 1, 1});
+  ASSERT_GE(corner, 0);
+  Eigen::MatrixX3d pulled = grid.V;
+  pulled.row(corner) << 0.8, 0.8, 0.8;
+  EXPECT_FALSE(keeps_surface_covered(boundary, grid.V, pulled, {static_cast<int>(corner)}, box, 0.01, distance));
+  EXPECT_EQ(distance, covered);
+  // Within a tolerance past it, accepted, and the distances are those measured from scratch.
+  EXPECT_TRUE(keeps_surface_covered(boundary, grid.V, pulled, {static_cast<int>(corner)}, box, 0.5, distance));
+  HexMesh moved = grid;
+  moved.V = pulled;
+  const Eigen::VectorXd fresh = surface_fidelity(moved, box, 0.01).surface_distance;
+  EXPECT_GT(fresh.maxCoeff(), 0.05);
+  EXPECT_LT((distance - fresh).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 }  // namespace
