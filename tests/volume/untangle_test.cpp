@@ -98,6 +98,24 @@ TEST(Untangle, EnergyOfTheIdentityMap) {
   EXPECT_NEAR(scaled.min_det, 1, 1e-12);
 }
 
+TEST(Untangle, EnergyOfAMirroredMapDownToATinyEps) {
+  // J = diag(-1, 1, 1) on every tet: det J = -1, chi = eps^2 / (2 (sqrt(eps^2 + 1) + 1)), from
+  // 0.2 down to 1e-18, exact to rounding (no cancellation in chi where D < 0).
+  const TetMesh m = test::tet_grid(1);
+  Eigen::MatrixX3d mirrored = m.V;
+  mirrored.col(0) *= -1;
+  UntangleOptions opt;
+  opt.reference = ReferenceShape::Input;
+  opt.normalize_volume = false;
+  for (double eps : {1.0, 1e-3, 1e-6, 1e-9}) {
+    const double chi = eps * eps / (2 * (std::sqrt(eps * eps + 1) + 1));
+    const double expected = test::total_volume(m) * (3 / std::pow(chi, 2.0 / 3.0) + opt.lambda * 2 / chi);
+    const UntangleEnergy e = untangle_energy(m, mirrored, eps, opt);
+    EXPECT_NEAR(e.value / expected, 1, 1e-12) << "eps " << eps;
+    EXPECT_NEAR(e.min_det, -1, 1e-12);
+  }
+}
+
 TEST(Untangle, UnfoldsAVertexPushedThroughItsNeighbours) {
   const int n = 4;
   const TetMesh m = test::tet_grid(n);
