@@ -370,7 +370,7 @@ struct Coverage {
   const TriMesh& surface;
   Eigen::MatrixX4i boundary;
   Eigen::VectorXd distance;
-  double tolerance;  // ReleaseOptions::cover mean boundary edges
+  double tolerance;  // ReleaseOptions::cover times the mean boundary edge length
 };
 
 // One release of the region around hex `seed`; true when it lowered the inverted count (sj updated)
