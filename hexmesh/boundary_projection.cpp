@@ -140,20 +140,20 @@ void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vert
     mesh.V.row(v) = impl_->local.project(p, f0, x0, reach, star.side(side ? *side : from, v)).first.transpose();
   }
   // No vertex onto another of its quads: those go back where they were, until none is left.
+  auto on_a_quad_vertex = [&](int v) {
+    const double tiny = 1e-9 * star.mean_edge(from, v);
+    for (int q : star.quads[v])
+      for (int k = 0; k < 4; ++k)
+        if (star.B(q, k) != v && (mesh.V.row(v) - mesh.V.row(star.B(q, k))).norm() <= tiny) return true;
+    return false;
+  };
   for (bool collapsed = true; collapsed;) {
     collapsed = false;
-    for (int v : vertices) {
-      if (mesh.V.row(v) == from.row(v)) continue;
-      const double tiny = 1e-9 * star.mean_edge(from, v);
-      for (int q : star.quads[v])
-        for (int k = 0; k < 4; ++k) {
-          const int w = star.B(q, k);
-          if (w != v && mesh.V.row(v) != from.row(v) && (mesh.V.row(v) - mesh.V.row(w)).norm() <= tiny) {
-            mesh.V.row(v) = from.row(v);
-            collapsed = true;
-          }
-        }
-    }
+    for (int v : vertices)
+      if (mesh.V.row(v) != from.row(v) && on_a_quad_vertex(v)) {
+        mesh.V.row(v) = from.row(v);
+        collapsed = true;
+      }
   }
 }
 
