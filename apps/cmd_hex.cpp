@@ -174,7 +174,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"domain_optimization", r.surface.seconds_domain_optimization},
                   {"map_optimization", r.surface.seconds_corner_optimization},
                   {"tetrahedralize", r.volume.seconds_tetrahedralize},
-                  {"volume_map", r.volume.seconds_factorize_and_solve + r.volume.seconds_untangle},
+                  {"volume_map", r.volume.seconds_factorize_and_solve + r.volume.seconds_untangle + r.volume.seconds_refine},
                   {"hex_extraction", r.seconds_quantize + r.seconds_extract},
                   {"hex_optimization", r.seconds_optimize},
                   {"hex_quad_smoothing", r.seconds_quad_smoothing},

@@ -332,7 +332,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
             write_volume_mesh(args->out, mesh);
             if (args->morph > 0) write_morph(args->out, mesh, vm.image, args->morph);
             if (!args->report.empty()) {
-              const double map_seconds = vm.seconds_presplit + vm.seconds_factorize_and_solve + vm.seconds_untangle;
+              const double map_seconds = vm.seconds_presplit + vm.seconds_factorize_and_solve + vm.seconds_untangle + vm.seconds_refine;
               nlohmann::json surfaces_json = nlohmann::json::array();
               for (size_t i = 0; i < k; ++i)
                 surfaces_json.push_back({{"path", args->surfaces[i]}, {"target", args->targets[i]},
@@ -346,7 +346,7 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
                   {"timings_s",
                    {{"tetrahedralize", vm.seconds_tetrahedralize}, {"presplit", vm.seconds_presplit},
                     {"factorize", vm.seconds_factorize}, {"factorize_and_solve", vm.seconds_factorize_and_solve},
-                    {"untangle", vm.seconds_untangle}, {"total", progress.total_seconds()}}},
+                    {"untangle", vm.seconds_untangle}, {"refine", vm.seconds_refine}, {"total", progress.total_seconds()}}},
                   {"peak_rss_mb", peak_rss_mb()}};
               report["volume_map"]["regions"] = vm.region.maxCoeff() + 1;
               report["volume_map"]["map_over_factorization"] = vm.seconds_factorize > 0 ? map_seconds / vm.seconds_factorize : 0.0;

@@ -3,6 +3,7 @@ add_library(polyhex_volume
   tet_laplacian.cpp
   harmonic_map.cpp
   presplit.cpp
+  locked_refinement.cpp
   needle_split.cpp
   lbfgs.cpp
   untangle.cpp

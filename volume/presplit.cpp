@@ -26,14 +26,16 @@ struct Work {
   std::vector<Eigen::Vector3d> V;
   std::vector<Tet> T;
   std::vector<std::vector<int>> tets_of;  // per vertex, the tets using it
+  std::vector<int> origin;                // per tet, the tet of the input it lies in
 
   int add_vertex(const Eigen::Vector3d& p) {
     V.push_back(p);
     tets_of.emplace_back();
     return static_cast<int>(V.size()) - 1;
   }
-  int add_tet(const Tet& t) {
+  int add_tet(const Tet& t, int from) {
     T.push_back(t);
+    origin.push_back(from);
     const int id = static_cast<int>(T.size()) - 1;
     for (int v : t) tets_of[static_cast<size_t>(v)].push_back(id);
     return id;
@@ -59,6 +61,7 @@ struct Work {
       for (int& v : T[static_cast<size_t>(t)])
         if (v == b) v = m;  // tet t now uses a, m and the two others
       T.push_back(other);
+      origin.push_back(origin[static_cast<size_t>(t)]);
       const int id = static_cast<int>(T.size()) - 1;
       replace_in_list(b, t, id);
       tets_of[static_cast<size_t>(m)].push_back(t);
@@ -90,7 +93,7 @@ struct Work {
           tets_of[static_cast<size_t>(m)].push_back(t);
           first = false;
         } else {
-          add_tet(r);
+          add_tet(r, origin[static_cast<size_t>(t)]);
         }
       }
     }
@@ -110,7 +113,7 @@ struct Work {
     for (int k = 1; k < 4; ++k) {
       Tet r = q;
       r[static_cast<size_t>(k)] = m;
-      add_tet(r);
+      add_tet(r, origin[static_cast<size_t>(t)]);
     }
   }
 };
@@ -125,7 +128,8 @@ Work load(const TetMesh& mesh) {
       throw InvalidInput("presplit: tet " + std::to_string(t) + " has non-positive volume");
   Work w;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) w.add_vertex(mesh.V.row(v).transpose());
-  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t) w.add_tet({mesh.T(t, 0), mesh.T(t, 1), mesh.T(t, 2), mesh.T(t, 3)});
+  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t)
+    w.add_tet({mesh.T(t, 0), mesh.T(t, 1), mesh.T(t, 2), mesh.T(t, 3)}, static_cast<int>(t));
   return w;
 }
 
@@ -216,6 +220,25 @@ PresplitResult presplit(const TetMesh& mesh) {
 
   result.mesh = to_mesh(w);
   return result;
+}
+
+EdgeSplitResult split_edges(const TetMesh& mesh, const std::vector<std::array<int, 2>>& edges) {
+  Work w = load(mesh);
+  for (const auto& e : edges) {
+    const auto& around = w.tets_of[static_cast<size_t>(e[0])];
+    const bool is_edge = std::any_of(around.begin(), around.end(), [&](int t) {
+      const Tet& q = w.T[static_cast<size_t>(t)];
+      return std::find(q.begin(), q.end(), e[1]) != q.end();
+    });
+    if (e[0] == e[1] || e[0] >= mesh.V.rows() || e[1] >= mesh.V.rows() || !is_edge)
+      throw InvalidInput("split_edges: (" + std::to_string(e[0]) + ", " + std::to_string(e[1]) +
+                         ") is not an edge of the mesh");
+    w.split_edge(e[0], e[1]);
+  }
+  EdgeSplitResult out;
+  out.mesh = to_mesh(w);
+  out.origin = std::move(w.origin);
+  return out;
 }
 
 }  // namespace polyhex

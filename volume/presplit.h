@@ -3,6 +3,9 @@
 // and no interior edge may have all its vertices on the boundary, or the boundary map alone would
 // decide its image and crush it flat (a tet whose 4 boundary vertices land on one polycube face)
 // or fold it.
+#include <array>
+#include <vector>
+
 #include "core/mesh.h"
 
 namespace polyhex {
@@ -26,5 +29,17 @@ struct PresplitResult {
 /// Precondition: `mesh` is a manifold tetrahedralization of a solid (each face in at most 2 tets).
 /// @throws InvalidInput if a tet references a vertex out of range or has non-positive volume
 PresplitResult presplit(const TetMesh& mesh);
+
+struct EdgeSplitResult {
+  TetMesh mesh;             ///< input vertices first, unmoved; vertex #V + i is the midpoint of edges[i]
+  std::vector<int> origin;  ///< per output tet, the input tet it lies in
+};
+
+/// Splits each of `edges` at its midpoint, in order, every tet around it in two (orientation
+/// kept). Edges split earlier do not remove later ones, so the midpoint of edges[i] (of its two
+/// input vertices) is vertex #V + i.
+/// @throws InvalidInput if an entry is not an edge of the mesh refined so far (one given twice is
+///         not, the second time) or a tet of `mesh` has non-positive volume
+EdgeSplitResult split_edges(const TetMesh& mesh, const std::vector<std::array<int, 2>>& edges);
 
 }  // namespace polyhex

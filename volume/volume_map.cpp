@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/exact_geometry.h"
 #include "harmonic_map.h"
+#include "locked_refinement.h"
 #include "presplit.h"
 #include "tet_laplacian.h"
 #include "tetrahedralize.h"
@@ -152,6 +153,29 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   map.seconds_untangle = seconds_since(t0);
   map.inverted_before = before;
   map.inverted_after = before > 0 ? count_inverted(map.tets, map.image) : 0;
+  map.inverted_before_refinement = map.inverted_after;
+
+  // Tets the untangling leaves inverted are locked by their fixed neighbours: refined around
+  // (locked_refinement.h) and the whole map untangled again, preconditioned by the factorization
+  // of the refined mesh (another matrix).
+  for (int round = 0; round < opt.max_refine_rounds && map.inverted_after > 0; ++round) {
+    t0 = Clock::now();
+    LockedRefinement refined = refine_around_inverted(map.tets, map.image, map.region, is_fixed);
+    if (refined.split_edges == 0) break;  // every vertex of the inverted tets is fixed
+    map.tets = std::move(refined.tets);
+    map.region = std::move(refined.region);
+    is_fixed.resize(static_cast<size_t>(map.tets.V.rows()), 0);
+    map.harmonic = std::make_shared<const HarmonicMap>(
+        map.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
+    const UntangleResult u = untangle(map.tets, refined.image, is_fixed, opt.untangle, map.harmonic->preconditioner());
+    map.image = u.image;
+    map.untangle_iterations += u.iterations;
+    map.untangle_inner_iterations += u.inner_iterations;
+    map.inverted_after = u.inverted_after;
+    map.refined_edges += refined.split_edges;
+    ++map.refine_rounds;
+    map.seconds_refine += seconds_since(t0);
+  }
   if (map.inverted_after > opt.max_inverted_fraction * static_cast<double>(map.tets.T.rows()))
     throw MeshingError("volume map: " + std::to_string(map.inverted_after) + " of " +
                        std::to_string(map.tets.T.rows()) + " image tets remain inverted after untangling (" +

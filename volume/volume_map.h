@@ -23,6 +23,9 @@ struct VolumeMapOptions {
   /// map_volume() throws. 0 for the volume map itself (volmap); the hex stage accepts a few
   /// (hex_pipeline()), reports them, and its hexes are checked on their own.
   double max_inverted_fraction = 0;
+  /// Rounds of refinement around the tets the untangling leaves inverted (every edge at a free
+  /// vertex of one split at its midpoint), each followed by another untangling; 0: none.
+  int max_refine_rounds = 2;
 };
 
 struct VolumeMap {
@@ -32,6 +35,9 @@ struct VolumeMap {
   int inverted_before = 0, inverted_after = 0;  ///< image tets with volume <= 0 before/after untangling
   int untangle_iterations = 0, untangle_inner_iterations = 0;  ///< UntangleResult::iterations, inner_iterations (0: none inverted)
   int split_edges = 0, split_faces = 0, split_tets = 0;  ///< presplit() counts
+  /// Inverted after the first untangling; the refinement rounds that followed and the edges they
+  /// split (VolumeMapOptions::max_refine_rounds).
+  int inverted_before_refinement = 0, refine_rounds = 0, refined_edges = 0;
   int dropped_slivers = 0, needle_edges = 0;  ///< TetGen's output repaired (RegionTetMesh)
   /// The factorized Laplacian of `tets` with the boundary fixed: the untangling's preconditioner,
   /// kept for untangling the same mesh again (after quantization) without factorizing again.
@@ -42,6 +48,7 @@ struct VolumeMap {
   /// seconds_factorize_and_solve, which also counts assembling the Laplacian and solving), and the
   /// presplit.
   double seconds_factorize = 0, seconds_presplit = 0;
+  double seconds_refine = 0;  ///< the refinement rounds (with their factorizations and untanglings)
 };
 
 /// One closed outward surface with the images of its vertices (on the target): tetrahedralize (surface kept),
