@@ -157,24 +157,29 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
 
   // Tets the untangling leaves inverted are locked by their fixed neighbours: refined around
   // (locked_refinement.h) and the whole map untangled again, preconditioned by the factorization
-  // of the refined mesh (another matrix).
+  // of the refined mesh (another matrix). A round is kept only if fewer tets end inverted than
+  // before it (its halves count one each); else the map stays as it was and no round follows.
   for (int round = 0; round < opt.max_refine_rounds && map.inverted_after > 0; ++round) {
     t0 = Clock::now();
     LockedRefinement refined = refine_around_inverted(map.tets, map.image, map.region, is_fixed);
     if (refined.split_edges == 0) break;  // every vertex of the inverted tets is fixed
-    map.tets = std::move(refined.tets);
-    map.region = std::move(refined.region);
-    is_fixed.resize(static_cast<size_t>(map.tets.V.rows()), 0);
-    map.harmonic = std::make_shared<const HarmonicMap>(
-        map.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
-    const UntangleResult u = untangle(map.tets, refined.image, is_fixed, opt.untangle, map.harmonic->preconditioner());
-    map.image = u.image;
+    std::vector<char> refined_fixed = is_fixed;
+    refined_fixed.resize(static_cast<size_t>(refined.tets.V.rows()), 0);
+    auto harmonic = std::make_shared<const HarmonicMap>(
+        refined.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
+    const UntangleResult u = untangle(refined.tets, refined.image, refined_fixed, opt.untangle, harmonic->preconditioner());
     map.untangle_iterations += u.iterations;
     map.untangle_inner_iterations += u.inner_iterations;
+    map.seconds_refine += seconds_since(t0);
+    if (u.inverted_after >= map.inverted_after) break;
+    map.tets = std::move(refined.tets);
+    map.region = std::move(refined.region);
+    map.image = u.image;
+    map.harmonic = std::move(harmonic);
+    is_fixed = std::move(refined_fixed);
     map.inverted_after = u.inverted_after;
     map.refined_edges += refined.split_edges;
     ++map.refine_rounds;
-    map.seconds_refine += seconds_since(t0);
   }
   if (map.inverted_after > opt.max_inverted_fraction * static_cast<double>(map.tets.T.rows()))
     throw MeshingError("volume map: " + std::to_string(map.inverted_after) + " of " +

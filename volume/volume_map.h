@@ -24,7 +24,8 @@ struct VolumeMapOptions {
   /// (hex_pipeline()), reports them, and its hexes are checked on their own.
   double max_inverted_fraction = 0;
   /// Rounds of refinement around the tets the untangling leaves inverted (every edge at a free
-  /// vertex of one split at its midpoint), each followed by another untangling; 0: none.
+  /// vertex of one split at its midpoint), each followed by another untangling and kept only if
+  /// fewer tets end inverted; 0: none.
   int max_refine_rounds = 2;
 };
 
@@ -35,7 +36,7 @@ struct VolumeMap {
   int inverted_before = 0, inverted_after = 0;  ///< image tets with volume <= 0 before/after untangling
   int untangle_iterations = 0, untangle_inner_iterations = 0;  ///< UntangleResult::iterations, inner_iterations (0: none inverted)
   int split_edges = 0, split_faces = 0, split_tets = 0;  ///< presplit() counts
-  /// Inverted after the first untangling; the refinement rounds that followed and the edges they
+  /// Inverted after the first untangling; the refinement rounds kept after it and the edges they
   /// split (VolumeMapOptions::max_refine_rounds).
   int inverted_before_refinement = 0, refine_rounds = 0, refined_edges = 0;
   int dropped_slivers = 0, needle_edges = 0;  ///< TetGen's output repaired (RegionTetMesh)
