@@ -118,7 +118,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     if (a.over_budget != b.over_budget) return b.over_budget;
     return a.distortion.angle + a.distortion.area < factor * (b.distortion.angle + b.distortion.area);
   };
-  std::optional<Trial> finer;
+  std::vector<Trial> finer;
   std::vector<SeedCandidate> candidates{describe(*best)};
   std::vector<int> seen{best->seed.cells};
   std::vector<int> starts = opt.seed_starts;
@@ -135,14 +135,25 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
       seen.push_back(seed.cells);
       Trial tr = trial(std::move(seed));
       candidates.push_back(describe(tr));
-      if (!finer || better(tr, *finer, 1.0)) finer = std::move(tr);
+      finer.push_back(std::move(tr));
     } catch (const MeshingError& e) {
       out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells simplified: " + e.what());
     }
   }
+  // A seed whose angle distortion is far above the least of all is not taken whatever its area
+  // distortion: fandisk with every vertex moved by up to 1e-9 of its diagonal traced a 16-cell
+  // seed (angle / area 2.93 / 1.47, volume error 0.47) that won on the sum against the 5-cell one
+  // (1.28 / 4.24), and its volume map kept 5,624 of 66,007 tets inverted.
+  double least_angle = best->distortion.angle;
+  for (const Trial& t : finer) least_angle = std::min(least_angle, t.distortion.angle);
+  auto admissible = [&](const Trial& t) { return t.distortion.angle <= opt.seed_angle_spread * least_angle; };
+  std::optional<Trial> finest;
+  for (Trial& t : finer)
+    if (admissible(t) && (!finest || better(t, *finest, 1.0))) finest = std::move(t);
+  finer.clear();
   // The first seed gives way only to a finer one 2% better: differences below that are noise (a
   // sphere's cubes from 3 and 12 cells: 2.029 and 2.033, the first one's hexes better).
-  if (finer && better(*finer, *best, 0.98)) best = std::move(finer);
+  if (finest && (!admissible(*best) || better(*finest, *best, 0.98))) best = std::move(finest);
   for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells;
   out.seed_candidates = std::move(candidates);
   out.seed = std::move(best->seed);

@@ -30,10 +30,14 @@ struct PolycubeMapOptions {
   int seed_attempts = 4;
   /// Uniform grids (cells along the longest side) also seeded from, finer than the first seed's,
   /// each simplified to the budget (simplify_staircases, then lattice planes); the seed whose first
-  /// map has the lowest angle + area distortion is kept. Empty: the first seed only.
+  /// map has the lowest angle + area distortion is kept (see seed_angle_spread). Empty: the first
+  /// seed only.
   std::vector<int> seed_starts = {12, 16};
   /// Tried as well where the first seed had to be simplified (no uniform grid fits the budget).
   std::vector<int> simplified_seed_starts = {20, 24};
+  /// A seed whose first map's angle distortion exceeds this times the least among the seeds is
+  /// not kept (unless none other is left); among the others the lowest angle + area wins.
+  double seed_angle_spread = 1.5;
   CornerOptimizationOptions corners;
 };
 

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <random>
 
 #include "core/axis.h"
 #include "core/error.h"
@@ -186,10 +188,43 @@ TEST(PolycubeMap, FinerSeedsCompeteWhereTheBudgetForcesSimplification) {
     }
   }
   EXPECT_EQ(chosen, 1);
-  for (const SeedCandidate& c : m.seed_candidates)
-    EXPECT_GE(c.angle_distortion + c.area_distortion, m.initial.angle + m.initial.area) << c.cells << " cells";
+  double least_angle = m.seed_candidates.front().angle_distortion;
+  for (const SeedCandidate& c : m.seed_candidates) least_angle = std::min(least_angle, c.angle_distortion);
+  EXPECT_LE(m.initial.angle, PolycubeMapOptions{}.seed_angle_spread * least_angle);
+  for (const SeedCandidate& c : m.seed_candidates) {
+    if (c.angle_distortion <= PolycubeMapOptions{}.seed_angle_spread * least_angle) {
+      EXPECT_GE(c.angle_distortion + c.area_distortion, m.initial.angle + m.initial.area) << c.cells << " cells";
+    }
+  }
   EXPECT_GT(m.seed.cells, m.seed_candidates.front().cells);  // measured: 20 cells, not 12
   EXPECT_EQ(m.seed.domain.genus, 1);
+}
+
+// The seed is not chosen by round-off: fandisk with every vertex moved by up to 1e-9 of its
+// diagonal (three draws) keeps the seed of the unmoved surface, although a draw may trace a seed
+// that the unmoved one cannot (one traced a 16-cell seed, angle / area 2.93 / 1.47, that won on
+// the sum against the 5-cell one, 1.28 / 4.24; its volume map kept 5,624 tets inverted).
+TEST(PolycubeMap, FandiskKeepsItsSeedUnderRoundOff) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("fandisk.obj"));
+  const PolycubeMap unmoved = polycube_map(s, 0, initial_map(60));
+  const double diagonal = (s.V.colwise().maxCoeff() - s.V.colwise().minCoeff()).norm();
+  for (unsigned draw = 1; draw <= 3; ++draw) {
+    std::mt19937 random(draw);
+    std::uniform_real_distribution<double> offset(-1e-9 * diagonal, 1e-9 * diagonal);
+    TriMesh moved = s;
+    for (Eigen::Index v = 0; v < moved.V.rows(); ++v)
+      for (int k = 0; k < 3; ++k) moved.V(v, k) += offset(random);
+    const PolycubeMap m = polycube_map(moved, 0, initial_map(60));
+    double least = m.seed_candidates.front().angle_distortion;
+    for (const SeedCandidate& c : m.seed_candidates) least = std::min(least, c.angle_distortion);
+    std::cout << "fandisk draw " << draw << ":";
+    for (const SeedCandidate& c : m.seed_candidates)
+      std::cout << " " << c.cells << " cells " << c.angle_distortion << " / " << c.area_distortion << (c.chosen ? " (chosen)" : "");
+    std::cout << "\n";
+    EXPECT_LE(m.initial.angle, PolycubeMapOptions{}.seed_angle_spread * least) << "draw " << draw;
+    EXPECT_EQ(m.seed.cells, unmoved.seed.cells) << "draw " << draw;
+  }
 }
 
 // Holdouts: the boundaries of the livesu2015 hex meshes, which the seeds were not tuned on. The
