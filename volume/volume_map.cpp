@@ -165,8 +165,13 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
     if (refined.split_edges == 0) break;  // every vertex of the inverted tets is fixed
     std::vector<char> refined_fixed = is_fixed;
     refined_fixed.resize(static_cast<size_t>(refined.tets.V.rows()), 0);
-    auto harmonic = std::make_shared<const HarmonicMap>(
-        refined.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
+    std::shared_ptr<const HarmonicMap> harmonic;
+    try {
+      harmonic = std::make_shared<const HarmonicMap>(
+          refined.tets, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
+    } catch (const InvalidInput&) {
+      break;  // a half too flat for cotangent weights: the map stays as it was
+    }
     const UntangleResult u = untangle(refined.tets, refined.image, refined_fixed, opt.untangle, harmonic->preconditioner());
     map.untangle_iterations += u.iterations;
     map.untangle_inner_iterations += u.inner_iterations;

@@ -54,7 +54,8 @@ struct VolumeMap {
 
 /// One closed outward surface with the images of its vertices (on the target): tetrahedralize (surface kept),
 /// presplit, harmonic map with the surface images as Dirichlet values (one factorization), untangle
-/// (the whole mesh, L-BFGS preconditioned by that factorization).
+/// (the whole mesh, L-BFGS preconditioned by that factorization), then, where tets stay inverted,
+/// refinement around them and untangling again (VolumeMapOptions::max_refine_rounds).
 /// Vertices of `surface` that no triangle uses are not constrained.
 /// @param surface         closed, manifold, outward, without self-intersection (validated_surface())
 /// @param boundary_image  #surface.V x 3 images, a surface without self-intersection (e.g. on a polycube)
