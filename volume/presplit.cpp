@@ -225,12 +225,15 @@ PresplitResult presplit(const TetMesh& mesh) {
 EdgeSplitResult split_edges(const TetMesh& mesh, const std::vector<std::array<int, 2>>& edges) {
   Work w = load(mesh);
   for (const auto& e : edges) {
-    const auto& around = w.tets_of[static_cast<size_t>(e[0])];
-    const bool is_edge = std::any_of(around.begin(), around.end(), [&](int t) {
-      const Tet& q = w.T[static_cast<size_t>(t)];
-      return std::find(q.begin(), q.end(), e[1]) != q.end();
-    });
-    if (e[0] == e[1] || e[0] >= mesh.V.rows() || e[1] >= mesh.V.rows() || !is_edge)
+    auto is_edge = [&] {
+      if (e[0] == e[1] || std::min(e[0], e[1]) < 0 || std::max(e[0], e[1]) >= mesh.V.rows()) return false;
+      const auto& around = w.tets_of[static_cast<size_t>(e[0])];
+      return std::any_of(around.begin(), around.end(), [&](int t) {
+        const Tet& q = w.T[static_cast<size_t>(t)];
+        return std::find(q.begin(), q.end(), e[1]) != q.end();
+      });
+    };
+    if (!is_edge())
       throw InvalidInput("split_edges: (" + std::to_string(e[0]) + ", " + std::to_string(e[1]) +
                          ") is not an edge of the mesh");
     w.split_edge(e[0], e[1]);

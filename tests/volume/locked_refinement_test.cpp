@@ -70,6 +70,8 @@ TEST(SplitEdges, KeepsVolumeOrientationAndNumbersTheMidpoints) {
                 1e-15);
   EXPECT_THROW(split_edges(m, {{c, x}, {c, x}}), InvalidInput);  // no longer an edge the second time
   EXPECT_THROW(split_edges(m, {{test::grid_vertex(2, 0, 0, 0), test::grid_vertex(2, 2, 2, 2)}}), InvalidInput);
+  EXPECT_THROW(split_edges(m, {{-1, c}}), InvalidInput);
+  EXPECT_THROW(split_edges(m, {{c, static_cast<int>(m.V.rows())}}), InvalidInput);
 }
 
 // A solid that no map with one free vertex can fill: the cube with a dent pushed into its top
