@@ -28,10 +28,12 @@ Distortion output_distortion(const TriMesh& surface, const Frame& frame, const S
 
 PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOptions& opt) {
   PolycubeMap out;
+  out.untwisted = opt.untwist;
   PolycubeSeedOptions seed_opt;
   seed_opt.corner_budget = opt.corner_budget;
   seed_opt.align = opt.align;
   seed_opt.exceed_budget = opt.exceed_budget;
+  seed_opt.untwist = opt.untwist;
   const auto field_start = std::chrono::steady_clock::now();
   const SeedField field = seed_field(surface, seed_opt);
   out.seconds_domain += seconds_since(field_start);

@@ -38,6 +38,8 @@ struct PolycubeMapOptions {
   /// A seed whose first map's angle distortion exceeds this times the least among the seeds is
   /// not kept (unless none other is left); among the others the lowest angle + area wins.
   double seed_angle_spread = 1.5;
+  /// PolycubeSeedOptions::untwist: no twisted corner (voxel_set.h, is_twisted) in the domain.
+  bool untwist = true;
   CornerOptimizationOptions corners;
 };
 
@@ -53,6 +55,7 @@ struct SeedCandidate {
 struct PolycubeMap {
   PolycubeSeed seed;       ///< the initial domain in the normalized frame (its connectivity is the final one's)
   int seeds_tried = 0;     ///< voxel grids seeded from, this one included (PolycubeMapOptions::seed_attempts)
+  bool untwisted = true;   ///< PolycubeMapOptions::untwist as given: no twisted corner in the domain
   std::vector<std::string> rejected_seeds;  ///< why each seed that failed did
   std::vector<SeedCandidate> seed_candidates;  ///< the seeds traced and mapped, the chosen one marked
   SurfaceLayout layout;    ///< the layout on the normalized surface

@@ -71,7 +71,8 @@ namespace {
 // A coarsening of a reference voxel set: per axis, the subset of its lattice planes that is kept.
 class PlaneSimplifier {
  public:
-  PlaneSimplifier(const VoxelSet& reference, int genus) : ref_(reference), genus_(genus) {
+  PlaneSimplifier(const VoxelSet& reference, int genus, bool untwist)
+      : ref_(reference), genus_(genus), untwist_(untwist) {
     const Eigen::Vector3i n = ref_.dims;
     prefix_.assign(static_cast<size_t>((n.x() + 1) * (n.y() + 1) * (n.z() + 1)), 0);
     for (int k = 0; k < n.z(); ++k)
@@ -102,7 +103,7 @@ class PlaneSimplifier {
           const long long in = block(kept, i, j, k), volume = block_volume(kept, i, j, k);
           s.voxels.set(i, j, k, 2 * in >= volume && in > 0);
         }
-    repair_topology(s.voxels);
+    repair_topology(s.voxels, untwist_);
     if (s.voxels.count() == 0 || quad_genus(voxel_boundary(s.voxels).Q) != genus_) return std::nullopt;
     for (int k = 0; k < d.z(); ++k)
       for (int j = 0; j < d.y(); ++j)
@@ -168,6 +169,7 @@ class PlaneSimplifier {
 
   const VoxelSet& ref_;
   int genus_;
+  bool untwist_;
   std::vector<long long> prefix_;
   std::array<std::vector<int>, 3> kept_;
 };
@@ -192,9 +194,10 @@ long long mismatch(const VoxelSet& fine, const VoxelSet& coarse) {
 }
 
 // The repaired voxel set at n cells along the longest side, if it has the genus as one 2-manifold.
-std::optional<VoxelSet> topological_voxels(const LevelSet& distance, const Eigen::AlignedBox3d& box, int n, int genus) {
+std::optional<VoxelSet> topological_voxels(const LevelSet& distance, const Eigen::AlignedBox3d& box, int n, int genus,
+                                           bool untwist) {
   VoxelSet v = voxelize(distance, box, 1.0 / n);
-  repair_topology(v);
+  repair_topology(v, untwist);
   if (v.count() == 0 || quad_genus(voxel_boundary(v).Q) != genus) return std::nullopt;
   return v;
 }
@@ -226,7 +229,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
   int fitting_n = 0, coarsest_n = 0, over = 0;
   if (opt.start_cells > 0) {
     for (int n = std::max(opt.start_cells, 2); n <= opt.max_cells && !fitting; ++n) {
-      fitting = topological_voxels(distance, box, n, genus);
+      fitting = topological_voxels(distance, box, n, genus, opt.untwist);
       fitting_n = n;
     }
     if (!fitting)
@@ -236,7 +239,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
   } else {
     for (int n = 2; n <= opt.max_cells && over < 3; ++n) {
       if (std::find(opt.excluded_cells.begin(), opt.excluded_cells.end(), n) != opt.excluded_cells.end()) continue;
-      auto v = topological_voxels(distance, box, n, genus);
+      auto v = topological_voxels(distance, box, n, genus, opt.untwist);
       if (!v) continue;
       const int corners = static_cast<int>(polycube_domain(*v).V.rows());
       if (!coarsest) {
@@ -260,7 +263,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
   }
   const VoxelSet& reference = fitting ? *fitting : *coarsest;
   seed.cells = fitting ? fitting_n : coarsest_n;
-  PlaneSimplifier simplifier(reference, genus);
+  PlaneSimplifier simplifier(reference, genus, opt.untwist);
   auto start = simplifier.evaluate(simplifier.kept());
   if (!start) throw MeshingError("polycube: internal error, the reference voxel set lost its genus");
   if (fitting) seed.corners_before = static_cast<int>(start->domain.V.rows());
@@ -269,13 +272,14 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
     // Local moves first; lattice planes only if they cannot meet the budget.
     StaircaseOptions local_opt;
     local_opt.corner_budget = opt.corner_budget;
+    local_opt.untwist = opt.untwist;
     StaircaseResult r = simplify_staircases(result.voxels, reference, genus, local_opt);
     seed.staircase_moves = r.moves;
     result.domain = std::move(r.domain);
     result.mismatch = r.mismatch;
   }
   if (opt.simplify && result.domain.V.rows() > opt.corner_budget) {
-    PlaneSimplifier planes(result.voxels, genus);
+    PlaneSimplifier planes(result.voxels, genus, opt.untwist);
     auto s = planes.evaluate(planes.kept());
     if (!s) throw MeshingError("polycube: internal error, the simplified voxel set lost its genus");
     result = planes.simplify(std::move(*s), opt.corner_budget, &seed.planes_removed);

@@ -53,6 +53,9 @@ struct PolycubeSeedOptions {
   /// finer one that keeps the genus as one 2-manifold) and simplify it to the budget, instead of
   /// the finest grid that fits the budget as it is.
   int start_cells = 0;
+  /// No twisted block (is_twisted) in the voxel sets: one cell filled where repair would leave one,
+  /// no staircase move that makes one. false: twisted corners are kept (the polycube of before).
+  bool untwist = true;
 };
 
 struct PolycubeSeed {

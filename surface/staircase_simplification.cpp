@@ -251,10 +251,10 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
       const long long after = count + (c.move.value ? 1 : -1) * static_cast<long long>(c.move.cells.size());
       if (after <= 0) continue;
       for (long long cell : c.move.cells) voxels.inside[static_cast<size_t>(cell)] = c.move.value;
-      // One component, no cavity, well-composed: repairing changes nothing. The local Euler
-      // characteristic held, so the genus did too.
+      // One component, no cavity, well-composed (and no twisted block, with opt.untwist):
+      // repairing changes nothing. The local Euler characteristic held, so the genus did too.
       VoxelSet copy = voxels;
-      repair_topology(copy);
+      repair_topology(copy, opt.untwist);
       if (copy.inside == voxels.inside) {
         applied = true;
         count = after;

@@ -13,6 +13,7 @@ namespace polyhex {
 struct StaircaseOptions {
   int corner_budget = 60;  ///< stop once the polycube domain has at most this many corners
   int max_moves = 100000;  ///< safety bound on the number of moves
+  bool untwist = true;     ///< no move may leave a twisted block (repair_topology's flag, is_twisted)
 };
 
 struct StaircaseResult {

@@ -131,14 +131,108 @@ long long break_critical(VoxelSet& v) {
   return added;
 }
 
+// Per 2x2x2 configuration: twisted (is_twisted), and the cell to fill to untwist it.
+struct TwistTables {
+  std::array<char, 256> twisted{};
+  std::array<int, 256> fill{};  // the first empty cell whose filling leaves no twisted or critical block
+};
+
+bool block_is_critical(int cfg) {
+  auto bit = [&](int n) { return (cfg >> n) & 1; };
+  const int in = __builtin_popcount(static_cast<unsigned>(cfg));
+  for (int n = 0; n < 4; ++n) {
+    const int pair = (1 << n) | (1 << (7 - n));
+    if ((in == 2 && cfg == pair) || (in == 6 && (~cfg & 255) == pair)) return true;
+  }
+  // A checkerboard on one of the block's six faces (four cells around a lattice edge).
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      auto at = [&](int p, int q) { return bit((side << a) | (p << b) | (q << c)); };
+      if (at(0, 0) == at(1, 1) && at(0, 1) == at(1, 0) && at(0, 0) != at(0, 1)) return true;
+    }
+  return false;
+}
+
+TwistTables make_twist_tables() {
+  TwistTables t;
+  for (int cfg = 0; cfg < 256; ++cfg) {
+    if (__builtin_popcount(static_cast<unsigned>(cfg)) != 4) continue;
+    for (int a = 0; a < 3 && !t.twisted[cfg]; ++a) {
+      // The lattice face between the cells below and above the plane through the centre, in
+      // quadrant (p, q): +1 facing +a (the cell below in), -1 facing -a, 0 no face.
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      int face[2][2];
+      for (int p = 0; p < 2; ++p)
+        for (int q = 0; q < 2; ++q) {
+          const int below = (cfg >> ((p << b) | (q << c))) & 1, above = (cfg >> ((1 << a) | (p << b) | (q << c))) & 1;
+          face[p][q] = below - above;
+        }
+      for (int d = 0; d < 2; ++d) {
+        const int f1 = face[0][d], f2 = face[1][1 - d], e1 = face[0][1 - d], e2 = face[1][d];
+        if (f1 != 0 && f1 == -f2 && e1 == 0 && e2 == 0) t.twisted[cfg] = 1;
+      }
+    }
+  }
+  for (int cfg = 0; cfg < 256; ++cfg) {
+    t.fill[cfg] = -1;
+    if (!t.twisted[cfg]) continue;
+    for (int n = 0; n < 8 && t.fill[cfg] < 0; ++n) {
+      const int after = cfg | (1 << n);
+      if (after != cfg && !t.twisted[after] && !block_is_critical(after)) t.fill[cfg] = n;
+    }
+  }
+  return t;
+}
+
+const TwistTables& twist_tables() {
+  static const TwistTables t = make_twist_tables();
+  return t;
+}
+
+// Bit dx + 2 dy + 4 dz: the cell (i + dx, j + dy, k + dz).
+int block_configuration(const VoxelSet& v, int i, int j, int k) {
+  int cfg = 0;
+  for (int n = 0; n < 8; ++n) cfg |= v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)) << n;
+  return cfg;
+}
+
+// Fills one cell of every twisted block found in one sweep; returns how many.
+long long break_twisted(VoxelSet& v) {
+  const TwistTables& t = twist_tables();
+  long long added = 0;
+  for (int k = 0; k + 1 < v.dims.z(); ++k)
+    for (int j = 0; j + 1 < v.dims.y(); ++j)
+      for (int i = 0; i + 1 < v.dims.x(); ++i) {
+        const int cfg = block_configuration(v, i, j, k);
+        if (!t.twisted[cfg]) continue;
+        const int n = t.fill[cfg];
+        v.set(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1), true);
+        ++added;
+      }
+  return added;
+}
+
 }  // namespace
+
+bool is_twisted(int configuration) {
+  return configuration >= 0 && configuration < 256 && twist_tables().twisted[configuration] != 0;
+}
+
+int twisted_blocks(const VoxelSet& v) {
+  int count = 0;
+  for (int k = 0; k + 1 < v.dims.z(); ++k)
+    for (int j = 0; j + 1 < v.dims.y(); ++j)
+      for (int i = 0; i + 1 < v.dims.x(); ++i) count += is_twisted(block_configuration(v, i, j, k));
+  return count;
+}
 
 bool is_well_composed(const VoxelSet& voxels) {
   VoxelSet copy = voxels;
   return break_critical(copy) == 0;
 }
 
-VoxelRepair repair_topology(VoxelSet& v) {
+VoxelRepair repair_topology(VoxelSet& v, bool untwist) {
   VoxelRepair r;
   for (int round = 0; round < 1000; ++round) {
     std::vector<int> label;
@@ -163,7 +257,10 @@ VoxelRepair repair_topology(VoxelSet& v) {
       }
     const long long added = break_critical(v);
     r.critical_cells += added;
-    if (added == 0) return r;
+    if (added > 0) continue;
+    const long long untwisted = untwist ? break_twisted(v) : 0;
+    r.twisted_cells += untwisted;
+    if (untwisted == 0) return r;
   }
   throw MeshingError("voxel topology repair did not converge");
 }

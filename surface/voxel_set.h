@@ -37,6 +37,7 @@ struct VoxelSet {
   }
   void set(int i, int j, int k, bool value) { inside[index(i, j, k)] = value; }
   long long count() const;
+  bool operator==(const VoxelSet&) const = default;
 };
 
 class LevelSet;
@@ -48,17 +49,30 @@ VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, doub
 /// The same for a closed, outward surface, through a level set of a quarter cell.
 VoxelSet voxelize(const TriMesh& surface, double cell);
 
+/// True for a 2x2x2 block of cells (bit dx + 2 dy + 4 dz for the cell at offset (dx, dy, dz)) with
+/// four cells in that form a chain along three different axes, a twisted staircase (24 of the 256
+/// configurations; the four out are one too). Well-composed, but the boundary through the
+/// block's centre point is a saddle of six quarter facets, two of them in one plane with opposite
+/// normals, touching only at the point: the solid lies on both sides of that plane there, and a
+/// map of a smooth surface onto it folds the solid (kitten at 60 corners: 6 volume-map tets stayed
+/// inverted around the surface vertex mapped onto such a corner).
+bool is_twisted(int configuration);
+/// The twisted blocks (is_twisted) of the set: its twisted corners.
+int twisted_blocks(const VoxelSet& voxels);
+
 /// What repair_topology changed.
 struct VoxelRepair {
   int components_removed = 0;  ///< 6-connected inside components other than the largest
   long long cavity_cells = 0;  ///< outside cells not connected to the grid border, filled
   long long critical_cells = 0;  ///< cells added to remove edge and vertex contacts
+  long long twisted_cells = 0;   ///< cells added to untwist blocks (is_twisted)
 };
 
 /// Makes the boundary of the set a closed 2-manifold with one component: keeps the largest
-/// 6-connected component, fills cavities, and adds cells where two cells (or two empty cells) touch
-/// only along an edge or at a vertex (the set becomes well-composed), repeating until stable.
-VoxelRepair repair_topology(VoxelSet& voxels);
+/// 6-connected component, fills cavities, adds cells where two cells (or two empty cells) touch
+/// only along an edge or at a vertex (the set becomes well-composed) and, with `untwist`, one cell
+/// to each twisted block (is_twisted), repeating until stable.
+VoxelRepair repair_topology(VoxelSet& voxels, bool untwist = true);
 
 /// True when no 2x2 or 2x2x2 block of the set has a critical (edge- or vertex-only) configuration.
 bool is_well_composed(const VoxelSet& voxels);

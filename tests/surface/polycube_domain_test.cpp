@@ -88,6 +88,54 @@ TEST(PolycubeDomain, RepairRemovesEdgeContactsAndCavities) {
   EXPECT_EQ(hollow.count(), 125);
 }
 
+TEST(PolycubeDomain, TwistedStaircasesAreTheFourCellChainsAlongThreeAxes) {
+  int twisted = 0;
+  for (int cfg = 0; cfg < 256; ++cfg) {
+    if (!is_twisted(cfg)) continue;
+    ++twisted;
+    EXPECT_TRUE(is_twisted(~cfg & 255)) << cfg;  // the four cells out are one too
+    std::vector<int> cells;
+    for (int n = 0; n < 8; ++n)
+      if (cfg >> n & 1) cells.push_back(n);
+    ASSERT_EQ(cells.size(), 4u) << cfg;
+    // Face neighbours differ in one bit: a chain has three such pairs, along three different axes.
+    std::set<int> axes;
+    int pairs = 0;
+    for (size_t a = 0; a < cells.size(); ++a)
+      for (size_t b = a + 1; b < cells.size(); ++b) {
+        const int d = cells[a] ^ cells[b];
+        if (__builtin_popcount(static_cast<unsigned>(d)) == 1) ++pairs, axes.insert(d);
+      }
+    EXPECT_EQ(pairs, 3) << cfg;
+    EXPECT_EQ(axes.size(), 3u) << cfg;
+  }
+  EXPECT_EQ(twisted, 24);
+  EXPECT_FALSE(is_twisted(-1));
+  EXPECT_FALSE(is_twisted(256));
+}
+
+TEST(PolycubeDomain, RepairUntwistsATwistedStaircase) {
+  // Kitten's 60-corner polycube had this around one corner: cells A, B = A + z, C = A + y and
+  // D = C + x, a chain along z, y, x; its +y facet (over B's side) and -y facet (under D's side)
+  // lie in one plane and touch only at the corner.
+  VoxelSet v = VoxelSet::uniform(Eigen::Vector3i(5, 5, 5));
+  v.set(1, 1, 1, true);
+  v.set(1, 1, 2, true);
+  v.set(1, 2, 1, true);
+  v.set(2, 2, 1, true);
+  ASSERT_EQ(twisted_blocks(v), 1);
+  EXPECT_TRUE(is_well_composed(v));
+  const VoxelRepair r = repair_topology(v);
+  EXPECT_EQ(r.twisted_cells, 1);
+  EXPECT_EQ(r.critical_cells, 0);
+  EXPECT_EQ(v.count(), 5);
+  EXPECT_TRUE(is_well_composed(v));
+  EXPECT_EQ(twisted_blocks(v), 0);
+  const PolycubeDomain d = polycube_domain(v);
+  EXPECT_EQ(d.genus, 0);
+  expect_rectangles(d);
+}
+
 TEST(PolycubeDomain, ExamplesKeepTheirGenus) {
   for (const auto& info : example_solids()) {
     SCOPED_TRACE(info.name);

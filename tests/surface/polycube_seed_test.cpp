@@ -9,6 +9,7 @@
 #include "examples/example_solids.h"
 #include "io/surface_io.h"
 #include "support/test_support.h"
+#include "surface/voxel_set.h"
 
 namespace polyhex {
 namespace {
@@ -90,6 +91,7 @@ void expect_seed_or_refusal(const std::string& name, const TriMesh& s, int genus
     EXPECT_EQ(seed.domain.genus, genus);
     EXPECT_EQ(seed.domain.V.rows() - seed.domain.E.rows() + seed.domain.Q.rows(), 2 - 2 * genus);
     EXPECT_EQ(quad_genus(voxel_boundary(seed.voxels).Q), genus);
+    EXPECT_EQ(twisted_blocks(seed.voxels), 0);
     std::cout << name << " budget " << budget << ": " << seed.cells << " cells, corners " << seed.corners_before
               << " -> " << seed.domain.V.rows() << ", " << seed.domain.Q.rows() << " facets, "
               << seed.planes_removed << " planes removed, volume error " << seed.volume_error << ", "
