@@ -65,18 +65,23 @@ struct TargetMap {
   Eigen::MatrixX3d image;  ///< #surface.V
   int corners = 0, flipped = 0;
   double seconds = 0;
+  VoxelSet voxels;        ///< the polycube's voxel set (PolycubeSeed::voxels)
+  bool untwisted = true;  ///< PolycubeMap::untwisted
 };
 
 TargetMap map_onto_target(const TriMesh& surface, int genus, const Target& target, const std::string& path,
-                          int optimize_rounds) {
+                          int optimize_rounds, bool untwist) {
   if (target.kind != TargetKind::Polycube && genus != 0)
     throw InvalidInput(path + ": has genus " + std::to_string(genus) + "; targets cube and sphere need genus 0");
   PolycubeMapOptions opt;
   opt.corner_budget = target.corners;
   opt.optimize = optimize_rounds > 0;
   opt.max_iterations = optimize_rounds;
+  opt.untwist = untwist;
   const PolycubeMap m = polycube_map(surface, genus, opt);
   TargetMap t;
+  t.voxels = m.seed.voxels;
+  t.untwisted = m.untwisted;
   t.surface = m.surface;
   t.corners = static_cast<int>(m.seed.domain.V.rows());
   t.flipped = m.flipped;
@@ -286,19 +291,19 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
             const size_t k = args->surfaces.size();
             std::vector<ValidatedInput> inputs;
             for (const auto& path : args->surfaces) inputs.push_back(read_validated(path, progress));
-            std::vector<TargetMap> maps;
-            for (size_t i = 0; i < k; ++i) {
-              progress.stage("target " + std::to_string(i + 1) + " (" + args->targets[i] + ")");
-              maps.push_back(map_onto_target(inputs[i].surface, inputs[i].report.genus[0], targets[i], args->surfaces[i],
-                                               args->optimize_rounds));
-            }
+            auto map_targets = [&](bool untwist) {
+              std::vector<TargetMap> maps;
+              for (size_t i = 0; i < k; ++i) {
+                progress.stage("target " + std::to_string(i + 1) + " (" + args->targets[i] + ")");
+                maps.push_back(map_onto_target(inputs[i].surface, inputs[i].report.genus[0], targets[i],
+                                               args->surfaces[i], args->optimize_rounds, untwist));
+              }
+              return maps;
+            };
+            std::vector<TargetMap> maps = map_targets(true);
             progress.stage("nesting");
-            std::vector<TriMesh> surfaces;
             std::vector<TriMesh> inputs_only;
-            for (size_t i = 0; i < k; ++i) {
-              surfaces.push_back(maps[i].surface);
-              inputs_only.push_back(inputs[i].surface);
-            }
+            for (size_t i = 0; i < k; ++i) inputs_only.push_back(inputs[i].surface);
             const std::vector<int> parent = nesting_parents(inputs_only);
             for (size_t i = 0; i < k; ++i) {
               int root = static_cast<int>(i);
@@ -311,15 +316,43 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
               for (const auto& s : inputs_only) parts.push_back(&s);
               if (intersect(parts)) throw InvalidInput("volmap: the surfaces intersect each other");
             }
-            const std::vector<TriMesh> placed = place_targets(maps, targets, parent);
-            progress.stage("volume map");
-            std::vector<Eigen::MatrixX3d> images;
-            for (const auto& p : placed) images.push_back(p.V);
             VolumeMapOptions vopt;
             vopt.max_volume = args->max_volume;
             vopt.untangle.max_seconds = args->untangle_seconds;
-            const VolumeMap vm =
-                k == 1 ? map_volume(surfaces[0], images[0], vopt) : map_nested_volume(surfaces, images, vopt);
+            std::vector<TriMesh> placed;
+            auto map_solid = [&] {
+              placed = place_targets(maps, targets, parent);
+              progress.stage("volume map");
+              std::vector<TriMesh> surfaces;
+              std::vector<Eigen::MatrixX3d> images;
+              for (size_t i = 0; i < k; ++i) {
+                surfaces.push_back(maps[i].surface);
+                images.push_back(placed[i].V);
+              }
+              return k == 1 ? map_volume(surfaces[0], images[0], vopt) : map_nested_volume(surfaces, images, vopt);
+            };
+            VolumeMap vm;
+            try {
+              vm = map_solid();
+            } catch (const MeshingError& untwisted) {
+              // As in the hex stage (hex_pipeline()): the polycubes with their twisted corners kept
+              // are tried before giving up, where they differ.
+              std::vector<TargetMap> twisted;
+              try {
+                twisted = map_targets(false);
+              } catch (const MeshingError&) {
+                throw untwisted;
+              }
+              bool same = true;
+              for (size_t i = 0; i < k; ++i) same &= twisted[i].voxels == maps[i].voxels;
+              if (same) throw;
+              maps = std::move(twisted);
+              try {
+                vm = map_solid();
+              } catch (const MeshingError& e) {
+                throw MeshingError(std::string(untwisted.what()) + "; with the polycubes' twisted corners kept: " + e.what());
+              }
+            }
             progress.stage("transfer");
             std::vector<const TriMesh*> parts;
             for (const auto& p : placed) parts.push_back(&p);
@@ -337,7 +370,8 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
               for (size_t i = 0; i < k; ++i)
                 surfaces_json.push_back({{"path", args->surfaces[i]}, {"target", args->targets[i]},
                                          {"vertices", inputs[i].report.vertices}, {"genus", inputs[i].report.genus[0]},
-                                         {"target_corners", maps[i].corners}, {"flipped_triangles", maps[i].flipped},
+                                         {"target_corners", maps[i].corners}, {"target_untwisted", maps[i].untwisted},
+                                         {"flipped_triangles", maps[i].flipped},
                                          {"parent", parent[i]}, {"surface_map_s", maps[i].seconds}});
               nlohmann::json report = {
                   {"polyhex_version", kVersion},

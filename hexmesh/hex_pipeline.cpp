@@ -25,7 +25,28 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   map_opt.alpha = opt.alpha;
   map_opt.max_iterations = opt.optimize_rounds;
   r.surface = polycube_map(surface, genus, map_opt);
-  r.volume = map_volume(r.surface.surface, r.surface.U, opt.volume);
+  try {
+    r.volume = map_volume(r.surface.surface, r.surface.U, opt.volume);
+  } catch (const MeshingError& untwisted) {
+    // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
+    // tets around it: kitten), but its map need not extend into the solid where the twisted
+    // one's does (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted in one folded
+    // region, none with its twisted corners kept): that one is tried before giving up.
+    map_opt.untwist = false;
+    PolycubeMap twisted;
+    try {
+      twisted = polycube_map(surface, genus, map_opt);
+    } catch (const MeshingError&) {
+      throw untwisted;
+    }
+    if (twisted.seed.voxels == r.surface.seed.voxels) throw;  // no twisted corner was removed: the same map
+    try {
+      r.volume = map_volume(twisted.surface, twisted.U, opt.volume);
+    } catch (const MeshingError& e) {
+      throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
+    }
+    r.surface = std::move(twisted);
+  }
 
   auto t = std::chrono::steady_clock::now();
   const auto& domain = r.surface.seed.domain;

@@ -88,7 +88,9 @@ struct HexPipelineOptions {
 };
 
 struct HexPipelineResult {
-  PolycubeMap surface;            ///< surface stage
+  /// Surface stage; surface.untwisted is false where the volume map failed on the polycube
+  /// without twisted corners and this is the one with them kept, which it did not fail on.
+  PolycubeMap surface;
   VolumeMap volume;               ///< tets of the solid and their images on the polycube
   Quantization quantization;
   Eigen::MatrixX3d quantized_image;  ///< #volume.tets.V images in quantized (integer grid) units

@@ -36,7 +36,7 @@ polyhex_test(surface_tests
 polyhex_test(volume_tests
   SOURCES volume/tetrahedralize_test.cpp volume/tet_laplacian_test.cpp volume/harmonic_map_test.cpp volume/presplit_test.cpp volume/lbfgs_test.cpp volume/untangle_test.cpp volume/volume_map_test.cpp
           volume/needle_split_test.cpp volume/locked_refinement_test.cpp
-  LIBS polyhex::volume polyhex::examples)
+  LIBS polyhex::volume polyhex::examples polyhex::io)
 polyhex_test(apps_tests
   SOURCES apps/cli_test.cpp apps/volmap_cli_test.cpp
   LIBS polyhex::io)

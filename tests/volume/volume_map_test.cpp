@@ -4,7 +4,10 @@
 
 #include "core/cholesky_solver.h"
 #include "core/error.h"
+#include "io/surface_io.h"
 #include "support/test_support.h"
+#include "surface/polycube_map.h"
+#include "surface/voxel_set.h"
 #include "volume/harmonic_map.h"
 #include "volume/tetrahedralize.h"
 
@@ -143,6 +146,26 @@ TEST(VolumeMap, IntersectingOrOutsideSurfacesAreRejected) {
   EXPECT_THROW(map_nested_volume({outer, moved}, {outer.V, moved.V}), InvalidInput);
   moved.V.rowwise() += Eigen::RowVector3d(2, 0, 0);  // outside it
   EXPECT_THROW(map_nested_volume({outer, moved}, {outer.V, moved.V}), InvalidInput);
+}
+
+// Kitten's 60-corner polycube had a twisted corner (voxel_set.h, is_twisted), where a +y and a -y
+// facet touch only at the corner: its volume map kept 6 tets inverted there whatever the
+// untangling and refinement did (`volmap`, exit 3). Untwisted, no tet stays inverted.
+TEST(VolumeMap, KittenMapsWithoutInvertedTetsOntoItsUntwistedPolycube) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("kitten.obj"));
+  PolycubeMapOptions opt;
+  opt.optimize = false;
+  opt.untwist = false;
+  EXPECT_GE(twisted_blocks(polycube_map(s, 1, opt).seed.voxels), 1);
+  opt.untwist = true;
+  const PolycubeMap m = polycube_map(s, 1, opt);
+  EXPECT_TRUE(m.untwisted);
+  EXPECT_EQ(twisted_blocks(m.seed.voxels), 0);
+  const VolumeMap vm = map_volume(m.surface, m.U);  // throws if any tet stays inverted
+  EXPECT_GT(vm.inverted_before, 0);
+  EXPECT_EQ(vm.inverted_after, 0);
+  EXPECT_EQ(count_inverted(vm.tets, vm.image), 0);
 }
 
 TEST(Tetrahedralize, RegionPointsLabelTheTets) {
