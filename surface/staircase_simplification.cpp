@@ -24,7 +24,7 @@ PointTables make_tables() {
     auto bit = [&](const std::array<int, 3>& o) { return (cfg >> (o[0] + 2 * o[1] + 4 * o[2])) & 1; };
     const bool boundary = cfg != 0 && cfg != 255;
     int edges = 0, faces = 0;
-    bool invariant[3] = {true, true, true}, checkerboard = false;
+    bool invariant[3] = {true, true, true};
     for (int a = 0; a < 3; ++a) {
       const int b = (a + 1) % 3, c = (a + 2) % 3;
       for (int p = 0; p < 2; ++p)
@@ -51,17 +51,10 @@ PointTables make_tables() {
           }
         const int in = f[0][0] + f[0][1] + f[1][0] + f[1][1];
         edges += in != 0 && in != 4;
-        checkerboard |= f[0][0] == f[1][1] && f[0][1] == f[1][0] && f[0][0] != f[0][1];
       }
     }
-    bool antipodal = false;
-    const int in = __builtin_popcount(static_cast<unsigned>(cfg));
-    for (int n = 0; n < 4; ++n) {
-      const int pair = (1 << n) | (1 << (7 - n));
-      antipodal |= (in == 2 && cfg == pair) || (in == 6 && (~cfg & 255) == pair);
-    }
     t.corner[cfg] = boundary && !invariant[0] && !invariant[1] && !invariant[2];
-    t.critical[cfg] = checkerboard || antipodal;
+    t.critical[cfg] = is_critical(cfg);
     t.chi4[cfg] = 4 * boundary - 2 * edges + faces;
   }
   return t;
@@ -72,12 +65,8 @@ const PointTables& tables() {
   return t;
 }
 
-
-int configuration(const VoxelSet& v, int i, int j, int k) {
-  int cfg = 0;
-  for (int n = 0; n < 8; ++n) cfg |= v.at(i - 1 + (n & 1), j - 1 + ((n >> 1) & 1), k - 1 + ((n >> 2) & 1)) << n;
-  return cfg;
-}
+// The block of the eight cells around lattice point (i, j, k).
+int configuration(const VoxelSet& v, int i, int j, int k) { return block_configuration(v, i - 1, j - 1, k - 1); }
 
 // A move: the cells that change and the value they take.
 struct Move {

@@ -137,7 +137,10 @@ struct TwistTables {
   std::array<int, 256> fill{};  // the first empty cell whose filling leaves no twisted or critical block
 };
 
-bool block_is_critical(int cfg) {
+}  // namespace
+
+bool is_critical(int cfg) {
+  if (cfg < 0 || cfg > 255) return false;
   auto bit = [&](int n) { return (cfg >> n) & 1; };
   const int in = __builtin_popcount(static_cast<unsigned>(cfg));
   for (int n = 0; n < 4; ++n) {
@@ -153,6 +156,14 @@ bool block_is_critical(int cfg) {
     }
   return false;
 }
+
+int block_configuration(const VoxelSet& v, int i, int j, int k) {
+  int cfg = 0;
+  for (int n = 0; n < 8; ++n) cfg |= v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)) << n;
+  return cfg;
+}
+
+namespace {
 
 TwistTables make_twist_tables() {
   TwistTables t;
@@ -179,7 +190,7 @@ TwistTables make_twist_tables() {
     if (!t.twisted[cfg]) continue;
     for (int n = 0; n < 8 && t.fill[cfg] < 0; ++n) {
       const int after = cfg | (1 << n);
-      if (after != cfg && !t.twisted[after] && !block_is_critical(after)) t.fill[cfg] = n;
+      if (after != cfg && !t.twisted[after] && !is_critical(after)) t.fill[cfg] = n;
     }
   }
   return t;
@@ -188,13 +199,6 @@ TwistTables make_twist_tables() {
 const TwistTables& twist_tables() {
   static const TwistTables t = make_twist_tables();
   return t;
-}
-
-// Bit dx + 2 dy + 4 dz: the cell (i + dx, j + dy, k + dz).
-int block_configuration(const VoxelSet& v, int i, int j, int k) {
-  int cfg = 0;
-  for (int n = 0; n < 8; ++n) cfg |= v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)) << n;
-  return cfg;
 }
 
 // Fills one cell of every twisted block found in one sweep; returns how many.

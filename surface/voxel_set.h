@@ -57,6 +57,13 @@ VoxelSet voxelize(const TriMesh& surface, double cell);
 /// map of a smooth surface onto it folds the solid (kitten at 60 corners: 6 volume-map tets stayed
 /// inverted around the surface vertex mapped onto such a corner).
 bool is_twisted(int configuration);
+/// True for a 2x2x2 configuration (bit order as is_twisted) that is not well-composed: a
+/// checkerboard of four cells around one of its lattice edges, or two antipodal cells alone in
+/// (or out).
+bool is_critical(int configuration);
+/// The configuration of the block of cells (i + dx, j + dy, k + dz), dx, dy, dz in {0, 1} (cells
+/// outside the grid count as out).
+int block_configuration(const VoxelSet& voxels, int i, int j, int k);
 /// The twisted blocks (is_twisted) of the set: its twisted corners.
 int twisted_blocks(const VoxelSet& voxels);
 
