@@ -159,7 +159,9 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   // (locked_refinement.h) and the whole map untangled again, preconditioned by the factorization
   // of the refined mesh (another matrix). A round is kept only if fewer tets end inverted than
   // before it (its halves count one each); else the map stays as it was and no round follows.
-  for (int round = 0; round < opt.max_refine_rounds && map.inverted_after > 0; ++round) {
+  for (int round = 0; round < opt.max_refine_rounds && map.inverted_after > 0 &&
+                     map.inverted_after <= opt.max_refine_inverted;
+       ++round) {
     t0 = Clock::now();
     LockedRefinement refined = refine_around_inverted(map.tets, map.image, map.region, is_fixed);
     if (refined.split_edges == 0) break;  // every vertex of the inverted tets is fixed

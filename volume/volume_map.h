@@ -27,6 +27,11 @@ struct VolumeMapOptions {
   /// vertex of one split at its midpoint), each followed by another untangling and kept only if
   /// fewer tets end inverted; 0: none.
   int max_refine_rounds = 2;
+  /// No refinement where more tets than this stay inverted: it frees tets that fixed vertices lock
+  /// (fandisk's 1 in its hex run, kitten's 7 -> 2 before its polycube was untwisted), not a map
+  /// folded over a region (rockerarm's untwisted polycube: 3,748 tets; Max-Planck's 310 became
+  /// 2,029 inverted halves), where its rounds only cost time (two whole untanglings).
+  int max_refine_inverted = 64;
 };
 
 struct VolumeMap {
