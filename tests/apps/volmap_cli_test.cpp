@@ -32,6 +32,15 @@ std::string run_shell(const std::string& command) {
   return out;
 }
 
+int inverted_targets(const VolumeMesh& m, const Field& target) {
+  int inverted = 0;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    auto p = [&](int k) -> Eigen::Vector3d { return target.values.row(m.T(t, k)).transpose(); };
+    if (tet_signed_volume(p(0), p(1), p(2), p(3)) <= 0) ++inverted;
+  }
+  return inverted;
+}
+
 bool python_has_vtk() { return run_shell("/usr/bin/python3 -c 'import vtk; print(1)' 2>/dev/null").find('1') == 0; }
 
 TEST(VolmapCli, NestedHead) {
@@ -56,12 +65,7 @@ TEST(VolmapCli, NestedHead) {
   EXPECT_EQ(region->values.minCoeff(), 0);
   EXPECT_EQ(region->values.maxCoeff(), 2);
   EXPECT_GE(distance->values.minCoeff(), 0);
-  int inverted = 0;
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
-    auto p = [&](int k) -> Eigen::Vector3d { return target->values.row(m.T(t, k)).transpose(); };
-    if (tet_signed_volume(p(0), p(1), p(2), p(3)) <= 0) ++inverted;
-  }
-  EXPECT_EQ(inverted, 0);
+  EXPECT_EQ(inverted_targets(m, *target), 0);
   const auto report = nlohmann::json::parse(test::read_file(dir + "/report.json"));
   EXPECT_EQ(report["volume_map"]["inverted_tets"], 0);
   EXPECT_EQ(report["volume_map"]["tets"], m.T.rows());
@@ -103,6 +107,26 @@ TEST(VolmapCli, BadUsageExits2) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir + "/o.vtu")) << args;
   }
+}
+
+// Goathead's untwisted 60-corner polycube (32 corners) leaves a region of its initial volume map
+// folded; volmap then maps the polycube with its twisted corners kept (60 corners), which it does
+// not fail on.
+TEST(VolmapCli, FallsBackToTheTwistedPolycubeWhereTheUntwistedFails) {
+  POLYHEX_REQUIRE_SHARED();
+  const std::string dir = test::scratch_dir();
+  const auto r = run_polyhex("--quiet volmap --surface " + test::shared_mesh("goathead.obj") +
+                             " --target polycube:60 -o " + dir + "/goat.vtu --report " + dir +
+                             "/report.json --untangle-seconds 900");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(test::read_file(dir + "/report.json"));
+  EXPECT_FALSE(report["surfaces"][0]["target_untwisted"].get<bool>());
+  EXPECT_EQ(report["surfaces"][0]["target_corners"], 60);
+  const VolumeMesh m = read_volume_mesh(dir + "/goat.vtu");
+  const Field* target = find_field(m.point_data, "target");
+  ASSERT_NE(target, nullptr);
+  EXPECT_EQ(inverted_targets(m, *target), 0);
+  EXPECT_EQ(report["volume_map"]["inverted_tets"], 0);
 }
 
 TEST(VolmapCli, BallOntoSphere) {
