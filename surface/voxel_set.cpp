@@ -113,13 +113,13 @@ long long break_critical(VoxelSet& v) {
   for (int k = 0; k + 1 < v.dims.z(); ++k)
     for (int j = 0; j + 1 < v.dims.y(); ++j)
       for (int i = 0; i + 1 < v.dims.x(); ++i) {
-        int in = 0;
-        std::array<bool, 8> f;
-        for (int n = 0; n < 8; ++n) in += f[n] = v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+        const int cfg = block_configuration(v, i, j, k);
+        const int in = __builtin_popcount(static_cast<unsigned>(cfg));
         if (in != 2 && in != 6) continue;
+        auto f = [cfg](int n) { return (cfg >> n) & 1; };
         for (int n = 0; n < 4; ++n) {
           const int m = 7 - n;  // antipode
-          const bool pair_in = in == 2 && f[n] && f[m], pair_out = in == 6 && !f[n] && !f[m];
+          const bool pair_in = in == 2 && f(n) && f(m), pair_out = in == 6 && !f(n) && !f(m);
           if (!pair_in && !pair_out) continue;
           // Fill a cell next to n: for a pair of in-cells this joins them; for a pair of out-cells, fill n.
           const int fill = pair_in ? (n ^ 1) : n;
@@ -130,12 +130,6 @@ long long break_critical(VoxelSet& v) {
       }
   return added;
 }
-
-// Per 2x2x2 configuration: twisted (is_twisted), and the cell to fill to untwist it.
-struct TwistTables {
-  std::array<char, 256> twisted{};
-  std::array<int, 256> fill{};  // the first empty cell whose filling leaves no twisted or critical block
-};
 
 }  // namespace
 
@@ -164,6 +158,12 @@ int block_configuration(const VoxelSet& v, int i, int j, int k) {
 }
 
 namespace {
+
+// Per 2x2x2 configuration: twisted (is_twisted), and the cell to fill to untwist it.
+struct TwistTables {
+  std::array<char, 256> twisted{};
+  std::array<int, 256> fill{};  // the first empty cell whose filling leaves no twisted or critical block
+};
 
 TwistTables make_twist_tables() {
   TwistTables t;
