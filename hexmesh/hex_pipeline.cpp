@@ -61,7 +61,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     for (int v : r.volume.harmonic->free_vertices()) fixed[v] = 0;
     UntangleOptions quantized = opt.volume.untangle;
     quantized.max_stalled_outer = 3;  // tets the volume map left inverted stay so
-    const UntangleResult u = untangle(r.volume.tets, r.quantized_image, fixed, quantized, r.volume.harmonic->preconditioner());
+    const UntangleResult u = untangle_near_first(r.volume.tets, r.quantized_image, fixed, opt.volume.local_rings, quantized,
+                                                 r.volume.harmonic->preconditioner());
     if (u.inverted_after > std::max<double>(r.volume.inverted_after,
                                             opt.volume.max_inverted_fraction * static_cast<double>(r.volume.tets.T.rows())))
       throw MeshingError("hex extraction: " + std::to_string(u.inverted_after) +

@@ -296,6 +296,87 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
   return result;
 }
 
+UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3d& image,
+                                      const std::vector<char>& is_fixed, int rings, const UntangleOptions& opt) {
+  check_inputs(mesh, image);
+  const Eigen::Index n = mesh.V.rows(), nt = mesh.T.rows();
+  if (is_fixed.size() != static_cast<size_t>(n))
+    throw InvalidInput("untangle: " + std::to_string(is_fixed.size()) + " fixed flags for " + std::to_string(n) +
+                       " vertices");
+  std::vector<std::vector<int>> vertex_tets(static_cast<size_t>(n));
+  for (Eigen::Index t = 0; t < nt; ++t)
+    for (int k = 0; k < 4; ++k) vertex_tets[static_cast<size_t>(mesh.T(t, k))].push_back(static_cast<int>(t));
+  // The vertices of the inverted tets, then `rings` rings around them.
+  std::vector<char> near(static_cast<size_t>(n), 0);
+  std::vector<int> front;
+  auto reach = [&](int v, std::vector<int>& into) {
+    if (!near[static_cast<size_t>(v)]) near[static_cast<size_t>(v)] = 1, into.push_back(v);
+  };
+  for (Eigen::Index t = 0; t < nt; ++t)
+    if (edge_matrix(image, mesh.T, t).determinant() <= 0)
+      for (int k = 0; k < 4; ++k) reach(mesh.T(t, k), front);
+  for (int r = 0; r < rings && !front.empty(); ++r) {
+    std::vector<int> next;
+    for (int v : front)
+      for (int t : vertex_tets[static_cast<size_t>(v)])
+        for (int k = 0; k < 4; ++k) reach(mesh.T(t, k), next);
+    front = std::move(next);
+  }
+  auto moves = [&](int v) { return near[static_cast<size_t>(v)] && !is_fixed[static_cast<size_t>(v)]; };
+  // The tets with a moving vertex, over their own vertices; the others of them stay.
+  TetMesh local;
+  std::vector<int> local_of(static_cast<size_t>(n), -1), global;
+  std::vector<Eigen::Index> tets;
+  for (Eigen::Index t = 0; t < nt; ++t)
+    if (moves(mesh.T(t, 0)) || moves(mesh.T(t, 1)) || moves(mesh.T(t, 2)) || moves(mesh.T(t, 3))) tets.push_back(t);
+  UntangleResult result;
+  result.image = image;
+  result.inverted_before = result.inverted_after = count_inverted(mesh, image);
+  if (tets.empty()) return result;
+  local.T.resize(static_cast<Eigen::Index>(tets.size()), 4);
+  for (size_t i = 0; i < tets.size(); ++i)
+    for (int k = 0; k < 4; ++k) {
+      const int v = mesh.T(tets[i], k);
+      if (local_of[static_cast<size_t>(v)] < 0) local_of[static_cast<size_t>(v)] = static_cast<int>(global.size()), global.push_back(v);
+      local.T(static_cast<Eigen::Index>(i), k) = local_of[static_cast<size_t>(v)];
+    }
+  const auto m = static_cast<Eigen::Index>(global.size());
+  local.V.resize(m, 3);
+  Eigen::MatrixX3d local_image(m, 3);
+  std::vector<char> local_fixed(global.size(), 0);
+  std::vector<int> fixed;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const int v = global[static_cast<size_t>(i)];
+    local.V.row(i) = mesh.V.row(v);
+    local_image.row(i) = image.row(v);
+    local_fixed[static_cast<size_t>(i)] = !moves(v);
+    if (local_fixed[static_cast<size_t>(i)]) fixed.push_back(static_cast<int>(i));
+  }
+  const HarmonicMap laplacian(local, Eigen::Map<const Eigen::VectorXi>(fixed.data(), static_cast<Eigen::Index>(fixed.size())));
+  const UntangleResult u = untangle(local, local_image, local_fixed, opt, laplacian.preconditioner());
+  for (Eigen::Index i = 0; i < m; ++i) result.image.row(global[static_cast<size_t>(i)]) = u.image.row(i);
+  result.iterations = u.iterations;
+  result.inner_iterations = u.inner_iterations;
+  result.min_det = u.min_det;
+  result.eps = u.eps;
+  result.inverted_after = count_inverted(mesh, result.image);
+  return result;
+}
+
+UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
+                                   int rings, const UntangleOptions& opt, const Preconditioner& precondition) {
+  if (rings <= 0) return untangle(mesh, image, is_fixed, opt, precondition);
+  const UntangleResult near = untangle_near_inverted(mesh, image, is_fixed, rings, opt);
+  if (near.inverted_after == 0) return near;
+  // From the start, not from the local result: armadillo's volume map (380,179 tets, 15,030
+  // inverted) kept 1,004 inverted when the whole untangling went on from where the local one
+  // stopped, none from the start.
+  UntangleResult all = untangle(mesh, image, is_fixed, opt, precondition);
+  all.iterations += near.iterations;
+  all.inner_iterations += near.inner_iterations;
+  return all;
+}
+
 UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::Matrix3d>& reference,
                         const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed, const UntangleOptions& opt,
                         const Preconditioner& precondition, const std::vector<Eigen::Matrix3d>* moves) {

@@ -99,6 +99,22 @@ struct UntangleResult {
 UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
                         const UntangleOptions& opt = {}, const Preconditioner& precondition = {});
 
+/// untangle() of the tets near the inverted ones only: the free vertices within `rings` tet rings
+/// of a tet of `image` with signed volume <= 0 move, all others stay, and only the tets with a
+/// moving vertex are evaluated, preconditioned by the Laplacian of those tets (a factorization of
+/// their size, not the whole mesh's). For a map with a few inverted tets left in a large mesh
+/// (bunny's volume map after quantizing the polycube: 3 of 109,919) it costs a fraction of a
+/// whole untangle(), which evaluates every tet at every step (there 0.2 s against 24 s).
+/// inverted_before/after count over the whole mesh; the image is the whole mesh's (#V x 3).
+/// @throws as untangle()
+UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3d& image,
+                                      const std::vector<char>& is_fixed, int rings, const UntangleOptions& opt = {});
+/// untangle_near_inverted(); where tets stay inverted, untangle() of the whole mesh from `image`
+/// instead, with `precondition` (as untangle()'s); iterations of both summed. rings <= 0:
+/// untangle() alone.
+UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
+                                   int rings, const UntangleOptions& opt, const Preconditioner& precondition);
+
 /// untangle() over any set of tets (they may overlap, as the 8 corner tets of each hex of a hex
 /// mesh do) with explicit references: reference[t] is the edge matrix (columns v1 - v0, v2 - v0,
 /// v3 - v0, positive determinant) of the shape that tet t should be a rotation of, all scaled

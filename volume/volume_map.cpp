@@ -145,7 +145,8 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   t0 = Clock::now();
   const int before = count_inverted(map.tets, map.image);
   if (before > 0) {
-    const UntangleResult u = untangle(map.tets, map.image, is_fixed, opt.untangle, map.harmonic->preconditioner());
+    const UntangleResult u =
+        untangle_near_first(map.tets, map.image, is_fixed, opt.local_rings, opt.untangle, map.harmonic->preconditioner());
     map.image = u.image;
     map.untangle_iterations = u.iterations;
     map.untangle_inner_iterations = u.inner_iterations;
@@ -157,7 +158,9 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
 
   // Tets the untangling leaves inverted are locked by their fixed neighbours: refined around
   // (locked_refinement.h) and the whole map untangled again, preconditioned by the factorization
-  // of the refined mesh (another matrix). A round is kept only if fewer tets end inverted than
+  // of the refined mesh (another matrix): the map to refine is a whole untangling's (the local one
+  // failed), and its refined copy untangled locally instead gave fandisk at 10,000 cells 2
+  // inverted hexes, not 0. A round is kept only if fewer tets end inverted than
   // before it (its halves count one each); else the map stays as it was and no round follows.
   for (int round = 0; round < opt.max_refine_rounds && map.inverted_after > 0 &&
                      map.inverted_after <= opt.max_refine_inverted;

@@ -19,6 +19,14 @@ struct VolumeMapOptions {
   /// the kept surface, see tetrahedralize()).
   double max_volume = -1;
   UntangleOptions untangle;  ///< from volume/untangle.h
+  /// The first untangling moves only the free vertices within this many tet rings of the
+  /// harmonic map's inverted tets (untangle_near_inverted()); where tets stay inverted, the whole
+  /// map is untangled instead (untangle_near_first()). 0: the whole map at once. The harmonic map is smooth
+  /// away from its folds, and the whole untangling spent most of its time polishing it after it
+  /// was fold-free: bunny's hex run at 10,000 cells (its volume map 109,919 tets, 1,256 inverted)
+  /// untangled in 32 outer iterations, 20 of them after the last fold, 108 s; near the folds the
+  /// whole run takes 91 s instead of 160 (bench/hex.md).
+  int local_rings = 3;
   /// Image tets that may stay inverted after untangling, as a fraction of all tets; beyond it
   /// map_volume() throws. 0 for the volume map itself (volmap); the hex stage accepts a few
   /// (hex_pipeline()), reports them, and its hexes are checked on their own.
@@ -59,7 +67,8 @@ struct VolumeMap {
 
 /// One closed outward surface with the images of its vertices (on the target): tetrahedralize (surface kept),
 /// presplit, harmonic map with the surface images as Dirichlet values (one factorization), untangle
-/// (the whole mesh, L-BFGS preconditioned by that factorization), then, where tets stay inverted,
+/// near its inverted tets (VolumeMapOptions::local_rings), or, where some stay there, the whole mesh
+/// (L-BFGS preconditioned by that factorization), then, where tets stay inverted,
 /// refinement around them and untangling again (VolumeMapOptions::max_refine_rounds).
 /// Vertices of `surface` that no triangle uses are not constrained.
 /// @param surface         closed, manifold, outward, without self-intersection (validated_surface())

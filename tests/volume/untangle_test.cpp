@@ -221,6 +221,45 @@ TEST(Untangle, CoarseBallOntoTheCube) {
   EXPECT_GT(r.inverted_before, 0) << "the test should exercise the untangling";
 }
 
+// A fold in one corner of a grid under an affine map: only the vertices near it move, and the fold
+// is gone; so also where the local untangling is followed by the whole one (untangle_near_first).
+TEST(Untangle, NearInvertedMovesOnlyTheVerticesNearTheFold) {
+  const int n = 10, rings = 2;
+  const TetMesh m = test::tet_grid(n);
+  const std::vector<char> fixed = boundary_flags(m);
+  Eigen::Matrix3d A;
+  A << 1.2, 0.1, 0, 0, 0.9, 0.2, 0.1, 0, 1.1;
+  Eigen::MatrixX3d image = m.V * A.transpose();
+  const int v = test::grid_vertex(n, 2, 2, 2);
+  image.row(v) = image.row(test::grid_vertex(n, 3, 3, 3)) + 0.3 * (image.row(test::grid_vertex(n, 3, 3, 3)) - image.row(v));
+  const int before = count_inverted(m, image);
+  ASSERT_GT(before, 5);
+  const UntangleResult r = untangle_near_inverted(m, image, fixed, rings);
+  EXPECT_EQ(r.inverted_before, before);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_EQ(count_inverted(m, r.image), 0);
+  expect_fixed_rows_identical(r.image, image, fixed);
+  // The inverted tets lie within the cells around (2,2,2) and (3,3,3): vertices more than rings + 2
+  // cells from both (Chebyshev) cannot be near them.
+  int moved = 0;
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        const int w = test::grid_vertex(n, i, j, k);
+        const bool changed = r.image.row(w) != image.row(w);
+        moved += changed;
+        if (std::max({std::abs(i - 2), std::abs(j - 2), std::abs(k - 2)}) > rings + 2 &&
+            std::max({std::abs(i - 3), std::abs(j - 3), std::abs(k - 3)}) > rings + 2) {
+          EXPECT_FALSE(changed) << "vertex (" << i << "," << j << "," << k << ") moved";
+        }
+      }
+  EXPECT_GT(moved, 0);
+  EXPECT_LT(moved, static_cast<int>(m.V.rows()) / 4);
+  const UntangleResult whole = untangle_near_first(m, image, fixed, rings, {}, {});
+  EXPECT_EQ(whole.inverted_after, 0);
+  EXPECT_EQ(whole.image, r.image) << "the local untangling left nothing for the whole one";
+}
+
 TEST(Untangle, ValidMapStaysValid) {
   const TetMesh m = test::tet_grid(3);
   const std::vector<char> fixed = boundary_flags(m);
@@ -264,6 +303,13 @@ TEST(Untangle, ALockedMapEndsNoWorseThanItStarted) {
     EXPECT_LE(r.inverted_after, r.inverted_before);
     expect_fixed_rows_identical(r.image, folded, fixed);
   }
+  // Where the local untangling leaves tets inverted, untangle_near_first() is the whole untangle()
+  // from the same start.
+  const UntangleResult whole = untangle(m, folded, fixed);
+  const UntangleResult near_first = untangle_near_first(m, folded, fixed, 1, {}, {});
+  EXPECT_EQ(near_first.image, whole.image);
+  EXPECT_EQ(near_first.inverted_after, whole.inverted_after);
+  EXPECT_GT(near_first.iterations, whole.iterations) << "the local attempt ran first";
 }
 
 // Vertices restricted to a plane and to a line move only within them, and the rest untangles.
