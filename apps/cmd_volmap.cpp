@@ -319,6 +319,12 @@ Command add_volmap(CLI::App& app, const GlobalOptions& g) {
             VolumeMapOptions vopt;
             vopt.max_volume = args->max_volume;
             vopt.untangle.max_seconds = args->untangle_seconds;
+            // The whole map at once, as before f92a852: on volmap's initial polycube maps (no round
+            // of Algorithm 1) the local untangling fails on kitten, goathead, rockerarm and
+            // armadillo, whose runs its attempt made slower (30.7 -> 36.9 s, 9.8 -> 18.4 s, 70 ->
+            // 108 s, 107 -> 216 s), though it sped up bunny (60 -> 41 s), fandisk (untangling 13.0
+            // -> 7.4 s), horse (9.9 -> 6.5 s), spot and two-torus by less.
+            vopt.local_rings = 0;
             std::vector<TriMesh> placed;
             auto map_solid = [&] {
               placed = place_targets(maps, targets, parent);

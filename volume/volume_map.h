@@ -24,8 +24,8 @@ struct VolumeMapOptions {
   /// map is untangled instead (untangle_near_first()). 0: the whole map at once. The harmonic map is smooth
   /// away from its folds, and the whole untangling spent most of its time polishing it after it
   /// was fold-free: bunny's hex run at 10,000 cells (its volume map 109,919 tets, 1,256 inverted)
-  /// untangled in 32 outer iterations, 20 of them after the last fold, 108 s; near the folds the
-  /// whole run takes 91 s instead of 160 (bench/hex.md).
+  /// untangled in 32 outer iterations, 20 of them after the last fold, 108 s; near the folds 66 s,
+  /// and the whole run 91 to 114 s instead of 160 (bench/hex.md).
   int local_rings = 3;
   /// Image tets that may stay inverted after untangling, as a fraction of all tets; beyond it
   /// map_volume() throws. 0 for the volume map itself (volmap); the hex stage accepts a few
