@@ -105,7 +105,9 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
 /// their size, not the whole mesh's). For a map with a few inverted tets left in a large mesh
 /// (bunny's volume map after quantizing the polycube: 3 of 109,919) it costs a fraction of a
 /// whole untangle(), which evaluates every tet at every step (there 0.2 s against 24 s).
-/// inverted_before/after count over the whole mesh; the image is the whole mesh's (#V x 3).
+/// inverted_before/after count over the whole mesh; the image is the whole mesh's (#V x 3);
+/// min_det and eps are the local untangle()'s (its references normalized over the tets it
+/// evaluates).
 /// @throws as untangle()
 UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3d& image,
                                       const std::vector<char>& is_fixed, int rings, const UntangleOptions& opt = {});

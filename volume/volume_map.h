@@ -21,11 +21,11 @@ struct VolumeMapOptions {
   UntangleOptions untangle;  ///< from volume/untangle.h
   /// The first untangling moves only the free vertices within this many tet rings of the
   /// harmonic map's inverted tets (untangle_near_inverted()); where tets stay inverted, the whole
-  /// map is untangled instead (untangle_near_first()). 0: the whole map at once. The harmonic map is smooth
-  /// away from its folds, and the whole untangling spent most of its time polishing it after it
-  /// was fold-free: bunny's hex run at 10,000 cells (its volume map 109,919 tets, 1,256 inverted)
-  /// untangled in 32 outer iterations, 20 of them after the last fold, 108 s; near the folds 66 s,
-  /// and the whole run 91 to 114 s instead of 160 (bench/hex.md).
+  /// map is untangled instead (untangle_near_first()). 0: the whole map at once. It takes about as
+  /// many iterations as the whole untangling but evaluates only the tets near the folds: bunny's
+  /// hex run at 10,000 cells (109,919 tets, 1,256 inverted; 3 rings hold 67% of them) 33 outer /
+  /// 6,096 L-BFGS iterations against 32 / 6,099, its volume map 66 s against 108, the whole run 91
+  /// to 114 s against 160 (bench/hex.md). volmap sets 0 (cmd_volmap.cpp: there it fails often).
   int local_rings = 3;
   /// Image tets that may stay inverted after untangling, as a fraction of all tets; beyond it
   /// map_volume() throws. 0 for the volume map itself (volmap); the hex stage accepts a few
