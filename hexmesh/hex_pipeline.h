@@ -16,9 +16,14 @@ namespace polyhex {
 /// The volume map options of the hex stage: up to 0.1% of the image tets may stay inverted (locked
 /// by the boundary; measured: 5 of 51,129 on Max-Planck, 10 of 81,614 on kitten); the hexes
 /// pulled back through them are untangled with the others and counted in the quality report.
+/// Its untangling stops once fold-free and an outer iteration lowers the energy by less than 0.1%
+/// (the volume map alone, volmap, keeps 1e-5): the hexes are untangled and smoothed on their own
+/// afterwards, and the polish between (bunny at 10,000 cells: 20 of 32 outer iterations after the
+/// last fold, lowering E by 1.2% in all) cost most of the volume map's time.
 inline VolumeMapOptions lenient_volume() {
   VolumeMapOptions v;
   v.max_inverted_fraction = 1e-3;
+  v.untangle.energy_tolerance = 1e-3;
   return v;
 }
 

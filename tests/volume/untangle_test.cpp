@@ -155,7 +155,8 @@ TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
 
 // The pipeline of the volume stage on a ball: tetrahedralize, presplit, harmonic map with the
 // boundary projected radially onto [-1,1]^3 (p / max |p_i|), untangle. Returns the result.
-UntangleResult expect_ball_mapped_onto_the_cube(const TetrahedralizeOptions& topt, const char* name) {
+UntangleResult expect_ball_mapped_onto_the_cube(const TetrahedralizeOptions& topt, const char* name,
+                                               const UntangleOptions& uopt = {}) {
   const auto t0 = Clock::now();
   const TetMesh tets = tetrahedralize(test::sphere_surface(3), topt);
   const PresplitResult split = presplit(tets);
@@ -182,7 +183,7 @@ UntangleResult expect_ball_mapped_onto_the_cube(const TetrahedralizeOptions& top
   std::vector<char> is_fixed(static_cast<size_t>(m.V.rows()), 0);
   for (int v : b) is_fixed[static_cast<size_t>(v)] = 1;
   const auto t2 = Clock::now();
-  const UntangleResult r = untangle(m, harmonic, is_fixed);
+  const UntangleResult r = untangle(m, harmonic, is_fixed, uopt);
   const double t_untangle = seconds_since(t2);
   std::cout << name << ": " << tets.T.rows() << " tets, " << tets.V.rows() - 258 << " interior vertices ("
             << count_inverted(tets, unsplit) << " tets flat or inverted by the harmonic map without presplit)\n"
@@ -219,6 +220,18 @@ TEST(Untangle, CoarseBallOntoTheCube) {
   RecordProperty("inverted_before", r.inverted_before);
   RecordProperty("inverted_after", r.inverted_after);
   EXPECT_GT(r.inverted_before, 0) << "the test should exercise the untangling";
+}
+
+// The hex stage's volume map stops polishing sooner (lenient_volume(): energy tolerance 1e-3): its
+// map is still fold-free, after fewer outer iterations.
+TEST(Untangle, ALooserEnergyToleranceStopsSoonerStillFoldFree) {
+  TetrahedralizeOptions topt;
+  topt.radius_edge = 0;
+  UntangleOptions loose;
+  loose.energy_tolerance = 1e-3;
+  const UntangleResult tight = expect_ball_mapped_onto_the_cube(topt, "coarse ball, tolerance 1e-5");
+  const UntangleResult r = expect_ball_mapped_onto_the_cube(topt, "coarse ball, tolerance 1e-3", loose);
+  EXPECT_LT(r.iterations, tight.iterations);
 }
 
 // A fold in one corner of a grid under an affine map: only the vertices near it move, and the fold
