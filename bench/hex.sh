@@ -2,7 +2,9 @@
 # The whole pipeline (polyhex hex) on ../shared/meshes: hexes, quality and fidelity by the
 # independent ../shared/checks/hexcheck.py (VTK verdict), the surface area the hex boundary leaves
 # (polyhex's report), seconds, peak memory.
-#   bash bench/hex.sh [OUT.md] [CELLS]      (models: POLYHEX_BENCH_MODELS, default all)
+#   bash bench/hex.sh [OUT.md] [CELLS]      (models: POLYHEX_BENCH_MODELS, default all;
+#   seconds per model at most: POLYHEX_BENCH_TIMEOUT, default 1200: on the slower of the machines
+#   of bench/hex.md armadillo took over 600 s on 2026-12-19, before its local untangling gave up sooner)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . bench/lib.sh
@@ -11,7 +13,7 @@ CELLS=${2:-10000}
 rows=()
 for name in $MODELS; do
   m="$SHARED/meshes/$name"
-  timed /dev/null "$TMP/err" timeout 600 "$BIN" --quiet hex "$m" -o "$TMP/$name.vtu" --cells "$CELLS" --corners 60 \
+  timed /dev/null "$TMP/err" timeout "${POLYHEX_BENCH_TIMEOUT:-1200}" "$BIN" --quiet hex "$m" -o "$TMP/$name.vtu" --cells "$CELLS" --corners 60 \
     --report "$TMP/$name.json"
   if [ "$STATUS" = 0 ]; then
     row=$(/usr/bin/python3 "$SHARED/checks/hexcheck.py" "$TMP/$name.vtu" --surface "$m" | /usr/bin/python3 -c '

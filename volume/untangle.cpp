@@ -244,6 +244,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
   // iterate is not always the best (the bracket's volume map in its principal frame ended with
   // 14,165 inverted tets after passing 3,665).
   int fewest_inverted = result.inverted_before, stalled = 0, last_inverted = result.inverted_before;
+  double first_E = 0;
   Eigen::MatrixX3d best = X;
   if (!free_vertices.empty()) {
     for (int outer = 0; outer < opt.max_outer && seconds_since(start) < opt.max_seconds; ++outer) {
@@ -276,6 +277,8 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
       } else if (inverted > 0 && ++stalled >= opt.max_stalled_outer) {
         break;  // the same tets stay inverted: a configuration the fixed vertices lock
       }
+      if (outer == 0) first_E = E;
+      if (inverted > 0 && opt.max_energy_growth > 0 && E > opt.max_energy_growth * first_E) break;  // locked too
       eps = untangle_next_eps(E, E_prev, min_det, eps, opt.min_sigma);
     }
   }
@@ -366,7 +369,13 @@ UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3
 UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
                                    int rings, const UntangleOptions& opt, const Preconditioner& precondition) {
   if (rings <= 0) return untangle(mesh, image, is_fixed, opt, precondition);
-  const UntangleResult near = untangle_near_inverted(mesh, image, is_fixed, rings, opt);
+  // A fold that the fixed ring locks is given up as soon as E doubles (max_energy_growth): in
+  // bunny's hex run at 10,000 cells, where the local untangling succeeds (73,389 of 109,919 tets),
+  // E grew by 13% at most; armadillo's, which fails, had doubled after 6 outer iterations and went
+  // on for 30 more (62 s instead of 258 s on the machine of 2026-12-19).
+  UntangleOptions local = opt;
+  if (!(local.max_energy_growth > 0)) local.max_energy_growth = 2;
+  const UntangleResult near = untangle_near_inverted(mesh, image, is_fixed, rings, local);
   if (near.inverted_after == 0) return near;
   // From the start, not from the local result: armadillo's volume map (380,179 tets, 15,030
   // inverted) kept 1,004 inverted when the whole untangling went on from where the local one

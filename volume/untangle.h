@@ -40,6 +40,13 @@ struct UntangleOptions {
   /// Stop once this many outer iterations in a row did not lower the number of inverted tets
   /// below its fewest so far (tets that the fixed vertices lock stay inverted whatever eps does).
   int max_stalled_outer = 8;
+  /// > 0: also stop once tets stay inverted and E exceeds this many times its value after the first
+  /// outer iteration. Where a fold can go, E stays of the order of its first value as eps shrinks
+  /// (armadillo's volume map: 0.37 -> 0.51 until fold-free); where the fixed vertices lock it, the
+  /// inverted tets' terms grow like eps^(-4/3) and E with them while their count still creeps down
+  /// (armadillo's local untangling, untangle_near_first(): 0.24 -> 2.9e8 over 36 outer iterations,
+  /// min det J -0.133 from the 20th on, 2,593 inverted left), so that the stall rule fires late.
+  double max_energy_growth = 0;
   /// Stop after the outer iteration that passes this: a safety cap against a hang on a huge mesh,
   /// far beyond normal runs, so that the iteration counts above decide and runs repeat. (At 60 s
   /// bunny's volume map at 10,000 cells, 12 outer iterations in 62 s here, stopped after 11 or 12

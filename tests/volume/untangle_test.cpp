@@ -323,6 +323,17 @@ TEST(Untangle, ALockedMapEndsNoWorseThanItStarted) {
   EXPECT_EQ(near_first.image, whole.image);
   EXPECT_EQ(near_first.inverted_after, whole.inverted_after);
   EXPECT_GT(near_first.iterations, whole.iterations) << "the local attempt ran first";
+  // A locked fold's energy grows without bound as eps shrinks: max_energy_growth gives up sooner
+  // than the stall rule, on the same iterate or one no worse than the start.
+  UntangleOptions growth;
+  growth.max_energy_growth = 2;
+  const UntangleResult given_up = untangle(m, folded, fixed, growth);
+  std::cout << "locked fold: " << whole.iterations << " outer iterations, " << given_up.iterations
+            << " with max_energy_growth 2; inverted " << whole.inverted_before << " -> " << whole.inverted_after << ", "
+            << given_up.inverted_after << "\n";
+  EXPECT_LT(given_up.iterations, whole.iterations);
+  EXPECT_LE(given_up.inverted_after, given_up.inverted_before);
+  expect_fixed_rows_identical(given_up.image, folded, fixed);
 }
 
 // Vertices restricted to a plane and to a line move only within them, and the rest untangles.
