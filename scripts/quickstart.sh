@@ -1,17 +1,12 @@
 #!/usr/bin/env bash
 # The README's first command: install what is needed, build, and run the main job on a bundled
-# example: the generated bracket (genus 2) validated and meshed with hexes by the whole pipeline.
+# example (main-job.sh): the generated bracket (genus 2) validated and meshed with hexes by the
+# whole pipeline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh -DPOLYHEX_BUILD_TESTS=OFF
-mkdir -p out
-./build/apps/polyhex example bracket -o out/bracket.obj
-./build/apps/polyhex check out/bracket.obj
-# 100 corners: the bracket's polycube needs 96 unsimplified (at 60 it is simplified and coarse).
-./build/apps/polyhex hex out/bracket.obj -o out/bracket_hex.vtu --corners 100 \
-  --report out/bracket_report.json --surface-quads out/bracket_quads.vtp --keep out/bracket_stages
-./build/apps/polyhex quality out/bracket_hex.vtu
+bash scripts/main-job.sh
 cat <<MSG
 
 Result: $(pwd)/out/bracket_hex.vtu (all-hex mesh, cell data scaled_jacobian), its boundary quads
