@@ -162,13 +162,23 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // the higher mean scaled Jacobian) is kept. (Releasing the regions around them once more, aiming
   // at cubes, kept no region on bunny or fandisk, the two meshes where it happens.)
   UntangleOptions hex_untangle = opt.volume.untangle;
-  hex_untangle.energy_tolerance = UntangleOptions{}.energy_tolerance;  // lenient_volume()'s is the volume map's
   // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
   // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
   // at 10,000 cells with sliding, the quality of the 9 meshes that mesh is the same within the
   // run-to-run noise (mean scaled Jacobian within 0.005, inverted hexes 1 more on horse, 6 fewer
   // on fandisk) and the run is shorter: goathead 44 -> 25 s, horse 65 -> 41 s, fandisk 72 -> 41 s.
   hex_untangle.max_stalled_outer = 1;
+  // Nor a count that creeps down (bunny's first untangling at 10,000 cells: 397 -> 224 -> 161 ->
+  // 126 -> 111 -> 91 -> 88 -> 78 -> 81 corners over 9 outer iterations of 200 L-BFGS steps, 2 to 3
+  // s each: stopped at 111 now, the rest as before), and once fold-free an outer iteration that
+  // lowers E by less than 0.1% ends it, as in lenient_volume() (goathead's went on for 12 outer
+  // iterations after it was fold-free, E 3,297 -> 3,319, 44 s; spot's 5, E 4.027 -> 4.018).
+  // Measured at 10,000 cells (bench/hex.md) with the two, min / mean scaled Jacobian: fandisk
+  // 0.000 / 0.864 -> 0.019 / 0.876, kitten 0.106 -> 0.129 / 0.926 -> 0.925, spot 0.309 -> 0.311 /
+  // 0.938 -> 0.939, goathead 0.038 -> 0.034 / 0.891 -> 0.892, two-torus 0.463 -> 0.440 / 0.952 ->
+  // 0.955, bunny 0.035 -> 0.040 / 0.902.
+  hex_untangle.min_outer_progress = 0.2;
+  hex_untangle.energy_tolerance = 1e-3;
   const SurfaceProjector projector(surface);
   auto finish = [&](const HexTargets& target) {
     t_untangle = std::chrono::steady_clock::now();

@@ -270,9 +270,12 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
       int inverted = 0;
       energy(T, ref, X, eps, opt.lambda, nullptr, nullptr, &inverted);
       last_inverted = inverted;
+      const bool progress = inverted < fewest_inverted && fewest_inverted - inverted >= opt.min_outer_progress * fewest_inverted;
       if (inverted < fewest_inverted) {
         fewest_inverted = inverted;
         best = X;
+      }
+      if (progress) {
         stalled = 0;
       } else if (inverted > 0 && ++stalled >= opt.max_stalled_outer) {
         break;  // the same tets stay inverted: a configuration the fixed vertices lock

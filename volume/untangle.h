@@ -40,6 +40,9 @@ struct UntangleOptions {
   /// Stop once this many outer iterations in a row did not lower the number of inverted tets
   /// below its fewest so far (tets that the fixed vertices lock stay inverted whatever eps does).
   int max_stalled_outer = 8;
+  /// An outer iteration that lowers the count of inverted tets by less than this fraction of the
+  /// fewest so far also counts as stalled (0: any decrease is progress).
+  double min_outer_progress = 0;
   /// > 0: also stop once tets stay inverted and E exceeds this many times its value after the first
   /// outer iteration. Where a fold can go, E stays of the order of its first value as eps shrinks
   /// (armadillo's volume map: 0.37 -> 0.51 until fold-free); where the fixed vertices lock it, the

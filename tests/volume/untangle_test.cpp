@@ -153,6 +153,35 @@ TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
   expect_fixed_rows_identical(r.image, image, fixed);
 }
 
+// With few L-BFGS steps per outer iteration the count of inverted tets creeps down; an outer
+// iteration that lowers it by less than min_outer_progress of the fewest so far counts as stalled,
+// and the iterate with the fewest is the one returned.
+TEST(Untangle, ACountThatCreepsDownCountsAsStalled) {
+  const TetMesh m = test::tet_grid(5, 0.2);
+  const std::vector<char> fixed = boundary_flags(m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.05, 0.95);
+  Eigen::MatrixX3d image = m.V;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    if (!fixed[static_cast<size_t>(v)]) image.row(v) << U(rng), U(rng), U(rng);
+  UntangleOptions slow;
+  slow.max_inner = 5;
+  slow.max_outer = 200;
+  slow.max_stalled_outer = 1;
+  UntangleOptions impatient = slow;
+  impatient.min_outer_progress = 0.2;
+  const UntangleResult patient = untangle(m, image, fixed, slow), r = untangle(m, image, fixed, impatient);
+  std::cout << "scrambled grid, 5 L-BFGS steps per outer iteration: inverted " << patient.inverted_before << " -> "
+            << patient.inverted_after << " in " << patient.iterations << " outer iterations; with min_outer_progress 0.2 -> "
+            << r.inverted_after << " in " << r.iterations << "\n";
+  EXPECT_EQ(patient.inverted_after, 0);
+  EXPECT_LT(r.iterations, patient.iterations);
+  EXPECT_GT(r.inverted_after, 0) << "stopped before the end";
+  EXPECT_LT(r.inverted_after, r.inverted_before);
+  EXPECT_EQ(count_inverted(m, r.image), r.inverted_after);
+  expect_fixed_rows_identical(r.image, image, fixed);
+}
+
 // The pipeline of the volume stage on a ball: tetrahedralize, presplit, harmonic map with the
 // boundary projected radially onto [-1,1]^3 (p / max |p_i|), untangle. Returns the result.
 UntangleResult expect_ball_mapped_onto_the_cube(const TetrahedralizeOptions& topt, const char* name,
