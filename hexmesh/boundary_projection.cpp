@@ -1,7 +1,6 @@
 #include "boundary_projection.h"
 
 #include <algorithm>
-#include <deque>
 #include <string>
 
 #include "core/error.h"
@@ -14,7 +13,8 @@ namespace {
 // Closest points on the surface near a given one: a breadth-first walk over the triangles.
 class LocalSurface {
  public:
-  explicit LocalSurface(const TriMesh& s) : s_(s), offset_(s.V.rows() + 1, 0), normal_(s.F.rows(), 3), stamp_(s.F.rows(), 0) {
+  explicit LocalSurface(const TriMesh& s)
+      : s_(s), offset_(s.V.rows() + 1, 0), normal_(s.F.rows(), 3), centre_(s.F.rows(), 3), radius_(s.F.rows()), stamp_(s.F.rows(), 0) {
     for (Eigen::Index i = 0; i < s.F.size(); ++i) ++offset_[s.F.data()[i] + 1];
     for (size_t v = 1; v < offset_.size(); ++v) offset_[v] += offset_[v - 1];
     faces_.resize(s.F.size());
@@ -24,7 +24,13 @@ class LocalSurface {
       const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
       const Eigen::Vector3d n = (b - a).cross(c - a);
       normal_.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
+      const Eigen::Vector3d m = (a + b + c) / 3;
+      centre_.row(f) = m.transpose();
+      radius_[f] = std::max({(a - m).norm(), (b - m).norm(), (c - m).norm()});
     }
+    // Grown far beyond the rounding of the distances, so that the spheres never decide wrongly.
+    const double slack = s.V.rows() > 0 ? 1e-9 * (s.V.colwise().maxCoeff() - s.V.colwise().minCoeff()).norm() : 0;
+    for (double& r : radius_) r += slack;
   }
 
   Eigen::Vector3d normal(int f) const { return normal_.row(f).transpose(); }
@@ -40,28 +46,32 @@ class LocalSurface {
   std::pair<Eigen::Vector3d, int> project(const Eigen::Vector3d& p, int f0, const Eigen::Vector3d& x0, double reach,
                                           const Eigen::Vector3d& side) const {
     ++tick_;
-    std::deque<int> queue{f0};
+    queue_.assign(1, f0);
     stamp_[f0] = tick_;
     Eigen::Vector3d best = closest_on(f0, p);
     int best_face = f0;
     double best_distance = (best - p).squaredNorm();
-    int visited = 0;
-    while (!queue.empty() && visited < kMaxVisited) {
-      const int f = queue.front();
-      queue.pop_front();
-      ++visited;
+    // The closest points are computed only where a triangle's bounding sphere (centroid, farthest
+    // vertex) cannot decide: the same result, a fraction of the work.
+    for (size_t head = 0; head < queue_.size() && static_cast<int>(head) < kMaxVisited; ++head) {
+      const int f = queue_[head];
       if (f != f0 && normal(f).dot(side) > 0) {
-        const Eigen::Vector3d q = closest_on(f, p);
-        const double d = (q - p).squaredNorm();
-        if (d < best_distance) best = q, best_face = f, best_distance = d;
+        const double below = std::max(0.0, (centre_.row(f).transpose() - p).norm() - radius_[f]);
+        if (below * below < best_distance) {
+          const Eigen::Vector3d q = closest_on(f, p);
+          const double d = (q - p).squaredNorm();
+          if (d < best_distance) best = q, best_face = f, best_distance = d;
+        }
       }
-      if ((closest_on(f, x0) - x0).norm() > reach) continue;
+      const double centre_distance = (centre_.row(f).transpose() - x0).norm();
+      if (centre_distance - radius_[f] > reach) continue;
+      if (centre_distance + radius_[f] > reach && (closest_on(f, x0) - x0).norm() > reach) continue;
       for (int k = 0; k < 3; ++k) {
         const int v = s_.F(f, k);
         for (int i = offset_[v]; i < offset_[v + 1]; ++i)
           if (stamp_[faces_[i]] != tick_) {
             stamp_[faces_[i]] = tick_;
-            queue.push_back(faces_[i]);
+            queue_.push_back(faces_[i]);
           }
       }
     }
@@ -72,8 +82,9 @@ class LocalSurface {
   static constexpr int kMaxVisited = 4000;
   const TriMesh& s_;
   std::vector<int> offset_, faces_;
-  Eigen::MatrixX3d normal_;
-  mutable std::vector<int> stamp_;
+  Eigen::MatrixX3d normal_, centre_;
+  std::vector<double> radius_;
+  mutable std::vector<int> stamp_, queue_;
   mutable int tick_ = 0;
 };
 
