@@ -127,13 +127,13 @@ void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const RowsX3d& 
     double root = 0;
     const double c = untangle_chi(D, eps, &root);
     const double dc = c / root;  // d chi / d D
-    const double r = untangle_inverse_cbrt(c), c23 = r * r, inverse = c23 * r;  // chi^(-2/3), 1 / chi
+    const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
     const double tr = J.squaredNorm();
     const double f = tr * c23;
-    const double g = (D * D + 1) * inverse;
+    const double g = (D * D + 1) / c;
     out.E += w * (f + lambda * g);
     if (!with_gradient) continue;
-    const double dE_dD = w * (-2.0 / 3.0 * f * inverse * dc + lambda * (2 * D - g * dc) * inverse);
+    const double dE_dD = w * (-2.0 / 3.0 * f / c * dc + lambda * (2 * D - g * dc) / c);
     const Eigen::Matrix3d dE_dJ = (2 * w * c23) * J + dE_dD * C;
     const Eigen::Matrix3d dE_dEdges = dE_dJ * Rinv.transpose();  // J = Edges * Rinv
     for (int k = 0; k < 3; ++k) out.grad.row(T(t, k + 1)) += dE_dEdges.col(k).transpose();

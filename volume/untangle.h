@@ -2,8 +2,6 @@
 // Foldover-free untangling of a tet map with fixed vertices, after Garanzha, Kaporin, Kudryavtseva,
 // Protais, Ray, Sokolov, "Foldover-free maps in 50 lines of code", ACM TOG 40(4), SIGGRAPH 2021.
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "core/mesh.h"
@@ -68,19 +66,6 @@ inline double untangle_chi(double D, double eps, double* root = nullptr) {
   const double s = std::sqrt(eps * eps + D * D);
   if (root) *root = s;
   return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
-}
-/// c^(-1/3) for a positive normal c, within 1e-15 relative (measured over 1e-60..1e60): a first
-/// guess from the bits of c (3.5% off at most), then four steps of Newton's r <- r (4 - c r^3) / 3,
-/// which square the error and divide nothing; inline, and about half the cost of 1 / std::cbrt
-/// (45 -> 21 ns per call here), which took a sixth of bunny's whole hex run;
-inline double untangle_inverse_cbrt(double c) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &c, sizeof bits);
-  bits = 0x553ef00000000000ULL - bits / 3;
-  double r;
-  std::memcpy(&r, &bits, sizeof r);
-  for (int k = 0; k < 4; ++k) r *= (4 - c * r * r * r) * (1.0 / 3);
-  return r;
 }
 /// the first eps from the non-positive det J (reordered): a fifth of |det J| at their 10% quantile,
 /// at least 1e-6;

@@ -83,17 +83,6 @@ TEST(Untangle, GradientMatchesFiniteDifferences) {
     }
 }
 
-TEST(Untangle, InverseCubeRootMatchesTheLibrary) {
-  double worst = 0;
-  for (double e = -60; e <= 60; e += 0.001) {
-    const double c = std::pow(10.0, e);
-    worst = std::max(worst, std::abs(untangle_inverse_cbrt(c) * std::cbrt(c) - 1));
-  }
-  EXPECT_LT(worst, 1e-15);
-  EXPECT_NEAR(untangle_inverse_cbrt(1.0), 1.0, 1e-15);
-  EXPECT_NEAR(untangle_inverse_cbrt(8.0), 0.5, 1e-15);
-}
-
 TEST(Untangle, EnergyOfTheIdentityMap) {
   // J = I on every tet: E = volume * (3 / chi(1)^(2/3) + lambda * 2 / chi(1)).
   const TetMesh m = test::tet_grid(2, 0.5);
