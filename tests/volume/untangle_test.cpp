@@ -136,15 +136,20 @@ TEST(Untangle, UnfoldsAVertexPushedThroughItsNeighbours) {
   expect_fixed_rows_identical(r.image, image, fixed);
 }
 
-TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
-  const int n = 5;
-  const TetMesh m = test::tet_grid(n, 0.2);
-  const std::vector<char> fixed = boundary_flags(m);
+// The grid [0, 1]^3 of 5^3 cells with its interior vertices scattered at random inside it.
+Eigen::MatrixX3d scrambled_interior(const TetMesh& m, const std::vector<char>& fixed) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0.05, 0.95);
   Eigen::MatrixX3d image = m.V;
   for (Eigen::Index v = 0; v < m.V.rows(); ++v)
     if (!fixed[static_cast<size_t>(v)]) image.row(v) << U(rng), U(rng), U(rng);
+  return image;
+}
+
+TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
+  const TetMesh m = test::tet_grid(5, 0.2);
+  const std::vector<char> fixed = boundary_flags(m);
+  const Eigen::MatrixX3d image = scrambled_interior(m, fixed);
   const UntangleResult r = untangle(m, image, fixed);
   std::cout << "scrambled grid: " << m.T.rows() << " tets, inverted " << r.inverted_before << " -> "
             << r.inverted_after << " in " << r.iterations << " outer / " << r.inner_iterations << " L-BFGS iterations\n";
@@ -159,11 +164,7 @@ TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
 TEST(Untangle, ACountThatCreepsDownCountsAsStalled) {
   const TetMesh m = test::tet_grid(5, 0.2);
   const std::vector<char> fixed = boundary_flags(m);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U(0.05, 0.95);
-  Eigen::MatrixX3d image = m.V;
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
-    if (!fixed[static_cast<size_t>(v)]) image.row(v) << U(rng), U(rng), U(rng);
+  const Eigen::MatrixX3d image = scrambled_interior(m, fixed);
   UntangleOptions slow;
   slow.max_inner = 5;
   slow.max_outer = 200;
