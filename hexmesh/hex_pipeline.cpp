@@ -176,7 +176,8 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // Measured at 10,000 cells (bench/hex.md) with the two, min / mean scaled Jacobian: fandisk
   // 0.000 / 0.864 -> 0.019 / 0.876, kitten 0.106 -> 0.129 / 0.926 -> 0.925, spot 0.309 -> 0.311 /
   // 0.938 -> 0.939, goathead 0.038 -> 0.034 / 0.891 -> 0.892, two-torus 0.463 -> 0.440 / 0.952 ->
-  // 0.955, bunny 0.035 -> 0.040 / 0.902.
+  // 0.955, rockerarm 0.077 / 0.840 -> 0.082 / 0.850, bunny 0.035 -> 0.040 / 0.902; and the run:
+  // goathead 71 -> 39 s, spot 59 -> 21 s, rockerarm 163 -> 109 s, kitten 55 -> 36 s.
   hex_untangle.min_outer_progress = 0.2;
   hex_untangle.energy_tolerance = 1e-3;
   const SurfaceProjector projector(surface);
