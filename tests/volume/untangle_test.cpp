@@ -136,7 +136,7 @@ TEST(Untangle, UnfoldsAVertexPushedThroughItsNeighbours) {
   expect_fixed_rows_identical(r.image, image, fixed);
 }
 
-// The grid [0, 1]^3 of 5^3 cells with its interior vertices scattered at random inside it.
+// A grid of [0, 1]^3 with its free vertices scattered at random inside the cube (a fixed seed).
 Eigen::MatrixX3d scrambled_interior(const TetMesh& m, const std::vector<char>& fixed) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0.05, 0.95);
