@@ -34,7 +34,7 @@ polyhex_test(surface_tests
           surface/staircase_simplification_test.cpp
   LIBS polyhex::surface polyhex::examples polyhex::io)
 polyhex_test(volume_tests
-  SOURCES volume/tetrahedralize_test.cpp volume/tet_laplacian_test.cpp volume/harmonic_map_test.cpp volume/presplit_test.cpp volume/lbfgs_test.cpp volume/untangle_test.cpp volume/volume_map_test.cpp
+  SOURCES volume/tetrahedralize_test.cpp volume/tet_laplacian_test.cpp volume/harmonic_map_test.cpp volume/presplit_test.cpp volume/lbfgs_test.cpp volume/barrier_energy_test.cpp volume/untangle_test.cpp volume/volume_map_test.cpp
           volume/needle_split_test.cpp volume/locked_refinement_test.cpp
   LIBS polyhex::volume polyhex::examples polyhex::io)
 polyhex_test(apps_tests

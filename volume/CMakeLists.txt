@@ -6,6 +6,7 @@ add_library(polyhex_volume
   locked_refinement.cpp
   needle_split.cpp
   lbfgs.cpp
+  barrier_energy.cpp
   untangle.cpp
   volume_map.cpp)
 add_library(polyhex::volume ALIAS polyhex_volume)

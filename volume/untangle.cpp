@@ -2,8 +2,6 @@
 
 #include <chrono>
 
-#include <tbb/parallel_for.h>
-
 #include "core/progress.h"
 
 #include <Eigen/LU>
@@ -13,6 +11,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "barrier_energy.h"
 #include "harmonic_map.h"
 #include "lbfgs.h"
 #include "tet_laplacian.h"
@@ -43,15 +42,6 @@ double untangle_next_eps(double E, double E_prev, double min_det, double eps, do
 
 namespace {
 
-// Per tet: inverse of the reference edge matrix (columns: edges from vertex 0) and weight.
-struct Reference {
-  std::vector<Eigen::Matrix3d> Rinv;
-  std::vector<double> weight;
-};
-
-// Vertex positions one row after the other: a tet's four vertices are four cache lines, not twelve.
-using RowsX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-
 template <class Positions>
 Eigen::Matrix3d edge_matrix(const Positions& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
   Eigen::Matrix3d E;
@@ -69,7 +59,7 @@ void check_inputs(const TetMesh& mesh, const Eigen::MatrixX3d& image) {
   check_tet_indices(mesh);
 }
 
-Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, const UntangleOptions& opt) {
+BarrierReference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, const UntangleOptions& opt) {
   // Regular tet of unit edge: volume sqrt(2)/12.
   static const double kRegularVolume = std::sqrt(2.0) / 12;
   Eigen::Matrix3d regular;
@@ -92,79 +82,15 @@ Reference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& image, con
   const double image_volume = opt.normalize_volume ? image_volumes(mesh, image).sum() : 0.0;
   // Scaling all references by s multiplies every J by 1/s; choose s so that sum w_t det J_t = sum w_t.
   const double s = image_volume > 0 ? std::cbrt(image_volume / total) : 1.0;
-  Reference ref;
+  BarrierReference ref;
   ref.Rinv.resize(static_cast<size_t>(n));
   ref.weight.resize(static_cast<size_t>(n));
   for (size_t t = 0; t < static_cast<size_t>(n); ++t) {
     ref.Rinv[t] = (s * R[t]).inverse();
     ref.weight[t] = s * s * s * vol[t];
   }
+  ref.pack();
   return ref;
-}
-
-// The terms of tets [begin, end): E, min det J, count of det J <= 0, and dE/dX into *grad.
-struct Partial {
-  double E = 0, dmin = std::numeric_limits<double>::infinity();
-  int nonpositive = 0;
-  RowsX3d grad;
-};
-
-void accumulate(const Eigen::MatrixX4i& T, const Reference& ref, const RowsX3d& X, double eps, double lambda,
-                Eigen::Index begin, Eigen::Index end, bool with_gradient, Partial& out) {
-  if (with_gradient) out.grad.setZero(X.rows(), 3);
-  for (Eigen::Index t = begin; t < end; ++t) {
-    const Eigen::Matrix3d& Rinv = ref.Rinv[static_cast<size_t>(t)];
-    const double w = ref.weight[static_cast<size_t>(t)];
-    const Eigen::Matrix3d J = edge_matrix(X, T, t) * Rinv;
-    // Cofactor matrix: d det J / d J.
-    Eigen::Matrix3d C;
-    C.row(0) = J.row(1).cross(J.row(2));
-    C.row(1) = J.row(2).cross(J.row(0));
-    C.row(2) = J.row(0).cross(J.row(1));
-    const double D = J.row(0).dot(C.row(0));
-    out.dmin = std::min(out.dmin, D);
-    out.nonpositive += D <= 0;
-    double root = 0;
-    const double c = untangle_chi(D, eps, &root);
-    const double dc = c / root;  // d chi / d D
-    const double cr = std::cbrt(c), c23 = 1 / (cr * cr);  // chi^(-2/3)
-    const double tr = J.squaredNorm();
-    const double f = tr * c23;
-    const double g = (D * D + 1) / c;
-    out.E += w * (f + lambda * g);
-    if (!with_gradient) continue;
-    const double dE_dD = w * (-2.0 / 3.0 * f / c * dc + lambda * (2 * D - g * dc) / c);
-    const Eigen::Matrix3d dE_dJ = (2 * w * c23) * J + dE_dD * C;
-    const Eigen::Matrix3d dE_dEdges = dE_dJ * Rinv.transpose();  // J = Edges * Rinv
-    for (int k = 0; k < 3; ++k) out.grad.row(T(t, k + 1)) += dE_dEdges.col(k).transpose();
-    out.grad.row(T(t, 0)) -= dE_dEdges.rowwise().sum().transpose();
-  }
-}
-
-// E at X; dE/dX into *grad (#V x 3) when grad is given. The tets are cut into a fixed number of
-// blocks evaluated in parallel and summed in block order, so the result does not depend on the
-// thread count or scheduling.
-double energy(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& X, double eps, double lambda,
-              Eigen::MatrixX3d* grad, double* min_det, int* nonpositive = nullptr) {
-  constexpr Eigen::Index kBlocks = 4;
-  const Eigen::Index n = T.rows(), blocks = n >= 4096 ? kBlocks : 1;
-  std::vector<Partial> parts(static_cast<size_t>(blocks));
-  const RowsX3d rows = X;
-  tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
-    accumulate(T, ref, rows, eps, lambda, n * b / blocks, n * (b + 1) / blocks, grad != nullptr, parts[static_cast<size_t>(b)]);
-  });
-  double E = 0, dmin = std::numeric_limits<double>::infinity();
-  int count = 0;
-  if (grad) grad->setZero(X.rows(), 3);
-  for (const Partial& p : parts) {
-    E += p.E;
-    dmin = std::min(dmin, p.dmin);
-    count += p.nonpositive;
-    if (grad) *grad += p.grad;
-  }
-  if (min_det) *min_det = dmin;
-  if (nonpositive) *nonpositive = count;
-  return E;
 }
 
 }  // namespace
@@ -173,16 +99,16 @@ UntangleEnergy untangle_energy(const TetMesh& mesh, const Eigen::MatrixX3d& imag
                                const UntangleOptions& opt) {
   check_inputs(mesh, image);
   if (!(eps > 0)) throw InvalidInput("untangle: eps must be positive, got " + std::to_string(eps));
-  const Reference ref = make_reference(mesh, image, opt);
+  const BarrierReference ref = make_reference(mesh, image, opt);
   UntangleEnergy out;
-  out.value = energy(mesh.T, ref, image, eps, opt.lambda, &out.gradient, &out.min_det);
+  out.value = barrier_energy(mesh.T, ref, image, eps, opt.lambda, &out.gradient, &out.min_det);
   return out;
 }
 
 namespace {
 
 // The untangling proper, over tets T (any set: they may overlap) with references `ref`.
-UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen::MatrixX3d& image,
+UntangleResult run(const Eigen::MatrixX4i& T, const BarrierReference& ref, const Eigen::MatrixX3d& image,
                    const std::vector<char>& is_fixed, const UntangleOptions& opt, const Preconditioner& given_precondition,
                    const std::vector<Eigen::Matrix3d>* moves = nullptr) {
   if (is_fixed.size() != static_cast<size_t>(image.rows()))
@@ -194,7 +120,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
   UntangleResult result;
   result.image = image;
   double min_det = 0;
-  energy(T, ref, image, 1, opt.lambda, nullptr, &min_det, &result.inverted_before);
+  barrier_energy(T, ref, image, 1, opt.lambda, nullptr, &min_det, &result.inverted_before);
   std::vector<Eigen::Index> free_vertices;
   for (Eigen::Index v = 0; v < image.rows(); ++v)
     if (!is_fixed[static_cast<size_t>(v)]) free_vertices.push_back(v);
@@ -250,25 +176,25 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
     for (int outer = 0; outer < opt.max_outer && seconds_since(start) < opt.max_seconds; ++outer) {
       const Objective objective = [&](const Eigen::VectorXd& y, Eigen::VectorXd& grad) {
         scatter(y);
-        const double E = energy(T, ref, X, eps, opt.lambda, &G, nullptr);
+        const double E = barrier_energy(T, ref, X, eps, opt.lambda, &G, nullptr);
         for (size_t i = 0; i < free_vertices.size(); ++i) grad.segment<3>(3 * static_cast<Eigen::Index>(i)) = G.row(free_vertices[i]);
         restrict(grad);
         return E;
       };
-      const double E_prev = energy(T, ref, X, eps, opt.lambda, nullptr, nullptr);
+      const double E_prev = barrier_energy(T, ref, X, eps, opt.lambda, nullptr, nullptr);
       const LbfgsResult r = minimize_lbfgs(objective, x, lbfgs, precondition);
       x = r.x;
       scatter(x);
       result.inner_iterations += r.iterations;
       ++result.iterations;
       result.eps = eps;
-      const double E = energy(T, ref, X, eps, opt.lambda, nullptr, &min_det);
+      const double E = barrier_energy(T, ref, X, eps, opt.lambda, nullptr, &min_det);
       if (min_det > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) {
         last_inverted = 0;
         break;
       }
       int inverted = 0;
-      energy(T, ref, X, eps, opt.lambda, nullptr, nullptr, &inverted);
+      barrier_energy(T, ref, X, eps, opt.lambda, nullptr, nullptr, &inverted);
       last_inverted = inverted;
       const bool progress = inverted < fewest_inverted && fewest_inverted - inverted >= opt.min_outer_progress * fewest_inverted;
       if (inverted < fewest_inverted) {
@@ -286,7 +212,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const Reference& ref, const Eigen:
     }
   }
   if (last_inverted > fewest_inverted) X = best;
-  energy(T, ref, X, std::max(eps, 1e-300), opt.lambda, nullptr, &result.min_det, &result.inverted_after);
+  barrier_energy(T, ref, X, std::max(eps, 1e-300), opt.lambda, nullptr, &result.min_det, &result.inverted_after);
   return result;
 }
 
@@ -400,7 +326,7 @@ UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::M
   indices.T = tets;
   check_inputs(indices, image);
   const Eigen::Index n = tets.rows();
-  Reference ref;
+  BarrierReference ref;
   ref.Rinv.resize(static_cast<size_t>(n));
   ref.weight.resize(static_cast<size_t>(n));
   double total = 0, image_volume = 0;
@@ -415,6 +341,7 @@ UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::M
     ref.Rinv[t] = (s * reference[t]).inverse();
     ref.weight[t] = s * s * s * reference[t].determinant() / 6;
   }
+  ref.pack();
   return run(tets, ref, image, is_fixed, opt, precondition, moves);
 }
 
