@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
 #include "core/exact_geometry.h"
+#include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_quality.h"
 #include "support/test_support.h"
 
@@ -33,6 +35,46 @@ std::vector<VertexRole> box_roles(const HexMesh& grid, int n) {
     if (on_sides > 0) roles[v] = on_sides == 1 ? VertexRole::OnSurface : VertexRole::Fixed;
   }
   return roles;
+}
+
+// test::hex_grid(n) centred and pulled onto the ball: each vertex x scaled by |x|_inf / |x|_2,
+// so that the boundary is a sphere (smooth where the cube has its edges and corners).
+HexMesh grid_on_ball(int n) {
+  HexMesh m = test::hex_grid(n);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    const Eigen::RowVector3d x = m.V.row(v) - Eigen::RowVector3d::Constant(n / 2.0);
+    m.V.row(v) = x.norm() > 0 ? Eigen::RowVector3d(x * (x.lpNorm<Eigen::Infinity>() / x.norm())) : x;
+  }
+  return m;
+}
+
+// Pillowing the ball: one hex per boundary quad between the old boundary, moved inward, and its
+// copy where it was; none inverted, and the new boundary is the copies.
+TEST(Pad, EveryBoundaryQuadGetsAHexOnTheOldBoundary) {
+  const HexMesh ball = grid_on_ball(4);
+  const Eigen::MatrixX4i B = hex_boundary(ball.H);
+  for (double depth : {0.25, 0.5}) {
+    const Padding p = pad(ball, depth);
+    ASSERT_EQ(p.mesh.H.rows(), ball.H.rows() + B.rows());
+    std::vector<int> old(B.data(), B.data() + B.size());
+    std::sort(old.begin(), old.end());
+    ASSERT_EQ(p.mesh.V.rows(), ball.V.rows() + std::unique(old.begin(), old.end()) - old.begin());
+    // The new outer vertices are the old boundary, where it was; the old ones moved inward.
+    for (Eigen::Index q = 0; q < B.rows(); ++q)
+      for (int k = 0; k < 4; ++k) {
+        const int inner = p.mesh.H(ball.H.rows() + q, k), outer = p.mesh.H(ball.H.rows() + q, k + 4);
+        EXPECT_EQ(inner, B(q, k));
+        EXPECT_TRUE(p.on_boundary[outer]);
+        EXPECT_EQ(p.mesh.V.row(outer), ball.V.row(inner));
+        EXPECT_LT(p.mesh.V.row(inner).norm(), ball.V.row(inner).norm());
+      }
+    EXPECT_GT(scaled_jacobians(p.mesh).minCoeff(), 0) << "depth " << depth;
+    // The new boundary is the outer copies only, so no hex has two faces on it (each padding hex
+    // has four outer vertices, one face).
+    const Eigen::MatrixX4i padded = hex_boundary(p.mesh.H);
+    EXPECT_EQ(padded.rows(), B.rows());
+    for (Eigen::Index i = 0; i < padded.size(); ++i) EXPECT_TRUE(p.on_boundary[padded.data()[i]]);
+  }
 }
 
 TEST(UntangleHexes, PerfectGridStaysPerfect) {
