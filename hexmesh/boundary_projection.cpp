@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/exact_geometry.h"
 #include "hexmesh/hex_extraction.h"
 
@@ -14,7 +15,7 @@ namespace {
 class LocalSurface {
  public:
   explicit LocalSurface(const TriMesh& s)
-      : s_(s), offset_(s.V.rows() + 1, 0), normal_(s.F.rows(), 3), centre_(s.F.rows(), 3), radius_(s.F.rows()), stamp_(s.F.rows(), 0) {
+      : s_(s), offset_(s.V.rows() + 1, 0), normal_(s.F.rows(), 3), centre_(s.F.rows(), 3), radius_(s.F.rows()) {
     for (Eigen::Index i = 0; i < s.F.size(); ++i) ++offset_[s.F.data()[i] + 1];
     for (size_t v = 1; v < offset_.size(); ++v) offset_[v] += offset_[v - 1];
     faces_.resize(s.F.size());
@@ -41,13 +42,22 @@ class LocalSurface {
     return w[0] * a + w[1] * b + w[2] * c;
   }
 
+  /// What one walk marks and queues: one per thread.
+  struct Walk {
+    explicit Walk(const LocalSurface& s) : stamp(static_cast<size_t>(s.s_.F.rows()), 0) {}
+    std::vector<int> stamp, queue;
+    int tick = 0;
+  };
+
   /// The closest point to p (and its triangle) among the triangles whose normal has a positive
   /// dot product with `side`, reached from f0 through triangles within `reach` of x0.
   std::pair<Eigen::Vector3d, int> project(const Eigen::Vector3d& p, int f0, const Eigen::Vector3d& x0, double reach,
-                                          const Eigen::Vector3d& side) const {
-    ++tick_;
+                                          const Eigen::Vector3d& side, Walk& walk) const {
+    const int tick = ++walk.tick;
+    std::vector<int>& queue_ = walk.queue;
+    std::vector<int>& stamp_ = walk.stamp;
     queue_.assign(1, f0);
-    stamp_[f0] = tick_;
+    stamp_[f0] = tick;
     Eigen::Vector3d best = closest_on(f0, p);
     int best_face = f0;
     double best_distance = (best - p).squaredNorm();
@@ -69,8 +79,8 @@ class LocalSurface {
       for (int k = 0; k < 3; ++k) {
         const int v = s_.F(f, k);
         for (int i = offset_[v]; i < offset_[v + 1]; ++i)
-          if (stamp_[faces_[i]] != tick_) {
-            stamp_[faces_[i]] = tick_;
+          if (stamp_[faces_[i]] != tick) {
+            stamp_[faces_[i]] = tick;
             queue_.push_back(faces_[i]);
           }
       }
@@ -84,8 +94,6 @@ class LocalSurface {
   std::vector<int> offset_, faces_;
   Eigen::MatrixX3d normal_, centre_;
   std::vector<double> radius_;
-  mutable std::vector<int> stamp_, queue_;
-  mutable int tick_ = 0;
 };
 
 // Per vertex of the boundary quads of `mesh`: the quads and the edge neighbours.
@@ -141,15 +149,24 @@ void BoundaryProjector::project_back(HexMesh& mesh, const std::vector<int>& vert
                        std::to_string(from.rows()) + " positions for a projector built for " +
                        std::to_string(impl_->vertex_count));
   const BoundaryStar& star = impl_->star;
-  const Eigen::MatrixX3d moved = mesh.V;
-  for (int v : vertices) {
+  for (int v : vertices)
     if (v < 0 || v >= mesh.V.rows() || star.quads[v].empty())
       throw InvalidInput("project_back: vertex " + std::to_string(v) + " is not on the boundary");
-    const Eigen::Vector3d x0 = from.row(v).transpose(), p = moved.row(v).transpose();
-    const int f0 = impl_->projector.closest_face(x0);
-    const double reach = 2 * (p - x0).norm() + star.mean_edge(from, v);
-    mesh.V.row(v) = impl_->local.project(p, f0, x0, reach, star.side(side ? *side : from, v)).first.transpose();
-  }
+  // Each vertex on its own (it reads `from`, `side` and its own moved position only): in
+  // parallel blocks, the same result as one after the other.
+  const long n = static_cast<long>(vertices.size()), blocks = n >= 256 ? 8 : 1;
+  std::vector<Eigen::Vector3d> landed(vertices.size());
+  parallel_blocks(blocks, [&](long b) {
+    LocalSurface::Walk walk(impl_->local);
+    for (long i = n * b / blocks; i < n * (b + 1) / blocks; ++i) {
+      const int v = vertices[static_cast<size_t>(i)];
+      const Eigen::Vector3d x0 = from.row(v).transpose(), p = mesh.V.row(v).transpose();
+      const int f0 = impl_->projector.closest_face(x0);
+      const double reach = 2 * (p - x0).norm() + star.mean_edge(from, v);
+      landed[static_cast<size_t>(i)] = impl_->local.project(p, f0, x0, reach, star.side(side ? *side : from, v), walk).first;
+    }
+  });
+  for (size_t i = 0; i < vertices.size(); ++i) mesh.V.row(vertices[i]) = landed[i].transpose();
   // No vertex onto another of its quads: those go back where they were, until none is left.
   auto on_a_quad_vertex = [&](int v) {
     const double tiny = 1e-9 * star.mean_edge(from, v);

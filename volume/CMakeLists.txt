@@ -10,5 +10,5 @@ add_library(polyhex_volume
   untangle.cpp
   volume_map.cpp)
 add_library(polyhex::volume ALIAS polyhex_volume)
-target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen TBB::tbb)
+target_link_libraries(polyhex_volume PUBLIC polyhex::surface PRIVATE TetGen::TetGen)
 polyhex_warnings(polyhex_volume)

@@ -1,6 +1,6 @@
 #include "barrier_energy.h"
 
-#include <tbb/parallel_for.h>
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -219,7 +219,7 @@ double barrier_energy(const Eigen::MatrixX4i& T, const BarrierReference& ref, co
   std::vector<Partial> parts(static_cast<size_t>(blocks));
   const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rows = X;
   Inputs in{{T.col(0).data(), T.col(1).data(), T.col(2).data(), T.col(3).data()}, rows.data(), &ref, eps, lambda};
-  tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
+  parallel_blocks(blocks, [&](long b) {
     accumulate(in, rows.rows(), n * b / blocks, n * (b + 1) / blocks, grad != nullptr, parts[static_cast<size_t>(b)]);
   });
   double E = 0, dmin = std::numeric_limits<double>::infinity();

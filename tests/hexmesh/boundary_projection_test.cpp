@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "core/exact_geometry.h"
 #include "support/test_support.h"
@@ -76,6 +78,38 @@ TEST(ProjectBack, NeverPutsAVertexOntoAnotherOfItsQuads) {
   BoundaryProjector(s.surface, s.hex).project_back(s.hex, {next}, from);
   EXPECT_EQ(s.hex.V.row(next), from.row(next));
   EXPECT_EQ(s.hex.V.row(corner), from.row(corner));
+}
+
+// All boundary vertices of a grid on the ball at once (the parallel path) land where each lands
+// projected alone, to the bit, and on the sphere.
+TEST(ProjectBack, ManyVerticesAtOnceLandWhereEachLandsAlone) {
+  const int n = 8;
+  HexMesh ball = test::hex_grid(n);
+  for (Eigen::Index v = 0; v < ball.V.rows(); ++v) {
+    const Eigen::RowVector3d x = ball.V.row(v) - Eigen::RowVector3d::Constant(n / 2.0);
+    ball.V.row(v) = x.norm() > 0 ? Eigen::RowVector3d(x * (x.lpNorm<Eigen::Infinity>() / x.norm())) : x;
+  }
+  const TriMesh sphere = test::sphere_surface(4, n / 2.0);
+  const SurfaceProjector closest(sphere);
+  std::vector<int> boundary;
+  for (Eigen::Index v = 0; v < ball.V.rows(); ++v)
+    if (std::abs(ball.V.row(v).norm() - n / 2.0) < 1e-9) {
+      boundary.push_back(static_cast<int>(v));
+      ball.V.row(v) = closest.closest(ball.V.row(v).transpose()).transpose();  // on the triangulated sphere
+    }
+  ASSERT_GE(boundary.size(), 256u);
+  const Eigen::MatrixX3d from = ball.V;
+  for (size_t i = 0; i < boundary.size(); ++i)  // a tangential push of a fifth of a cell
+    ball.V.row(boundary[i]) += 0.2 * Eigen::RowVector3d(std::sin(1.0 * i), std::cos(2.0 * i), std::sin(3.0 * i));
+  const HexMesh moved = ball;
+  const BoundaryProjector projector(sphere, ball);
+  projector.project_back(ball, boundary, from);
+  for (int v : boundary) {
+    HexMesh alone = moved;
+    projector.project_back(alone, {v}, from);
+    ASSERT_TRUE(alone.V.row(v) == ball.V.row(v)) << "vertex " << v;
+    EXPECT_NEAR((closest.closest(ball.V.row(v).transpose()) - ball.V.row(v).transpose()).norm(), 0, 1e-12);
+  }
 }
 
 TEST(ProjectBack, RejectsAnInteriorVertex) {
