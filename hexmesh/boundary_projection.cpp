@@ -54,17 +54,17 @@ class LocalSurface {
   std::pair<Eigen::Vector3d, int> project(const Eigen::Vector3d& p, int f0, const Eigen::Vector3d& x0, double reach,
                                           const Eigen::Vector3d& side, Walk& walk) const {
     const int tick = ++walk.tick;
-    std::vector<int>& queue_ = walk.queue;
-    std::vector<int>& stamp_ = walk.stamp;
-    queue_.assign(1, f0);
-    stamp_[f0] = tick;
+    std::vector<int>& queue = walk.queue;
+    std::vector<int>& stamp = walk.stamp;
+    queue.assign(1, f0);
+    stamp[f0] = tick;
     Eigen::Vector3d best = closest_on(f0, p);
     int best_face = f0;
     double best_distance = (best - p).squaredNorm();
     // The closest points are computed only where a triangle's bounding sphere (centroid, farthest
     // vertex) cannot decide: the same result, a fraction of the work.
-    for (size_t head = 0; head < queue_.size() && static_cast<int>(head) < kMaxVisited; ++head) {
-      const int f = queue_[head];
+    for (size_t head = 0; head < queue.size() && static_cast<int>(head) < kMaxVisited; ++head) {
+      const int f = queue[head];
       if (f != f0 && normal(f).dot(side) > 0) {
         const double below = std::max(0.0, (centre_.row(f).transpose() - p).norm() - radius_[f]);
         if (below * below < best_distance) {
@@ -79,9 +79,9 @@ class LocalSurface {
       for (int k = 0; k < 3; ++k) {
         const int v = s_.F(f, k);
         for (int i = offset_[v]; i < offset_[v + 1]; ++i)
-          if (stamp_[faces_[i]] != tick) {
-            stamp_[faces_[i]] = tick;
-            queue_.push_back(faces_[i]);
+          if (stamp[faces_[i]] != tick) {
+            stamp[faces_[i]] = tick;
+            queue.push_back(faces_[i]);
           }
       }
     }

@@ -110,10 +110,10 @@ struct Inputs {
   double eps, lambda;
 };
 
-// Tets t .. t + L - 1 (L = 1 for double, 4 for Lanes; t a multiple of 4 for Lanes). Each step is
-// the expression of the scalar code before the lanes (Eigen's 3x3 products and sums on SSE2), so
-// that the result is the same to the bit: J = E Rinv and dE/dE = dE/dJ Rinv^T add rows 0 and 1
-// from the left, row 2 as a0 + (a1 + a2); |J|^2 as Eigen's packet reduction.
+// Tets t .. t + L - 1 (L = 1 for double, 4 for Lanes; t a multiple of 4 for Lanes). Each sum is in
+// the order of the Eigen 3x3 expressions on SSE2 that this replaced (a35feee), so that the hexes
+// stayed the same to the bit: J = E Rinv and dE/dE = dE/dJ Rinv^T add rows 0 and 1 from the left,
+// row 2 as a0 + (a1 + a2); |J|^2 as Eigen's reduction by pairs.
 template <class V, int L>
 POLYHEX_INLINE void tets(const Inputs& in, Eigen::Index t, bool with_gradient, Partial& out) {
   int idx[4][L];

@@ -26,8 +26,9 @@ struct BarrierReference {
 double barrier_energy(const Eigen::MatrixX4i& T, const BarrierReference& ref, const Eigen::MatrixX3d& X, double eps,
                       double lambda, Eigen::MatrixX3d* grad, double* min_det, int* nonpositive = nullptr);
 
-/// The cube root of x (the algorithm of glibc's cbrt, inline; std::cbrt outside the normal positive
-/// doubles): the same as glibc 2.36's to the bit, within one rounding of the true root.
+/// The cube root of x: the algorithm of glibc's cbrt, inline (std::cbrt itself outside the positive
+/// normal doubles). It gave the bits of glibc 2.36's cbrt on all of 20 million samples over 600
+/// decades; the tests ask for one ulp of std::cbrt.
 double barrier_cube_root(double x);
 
 }  // namespace polyhex
