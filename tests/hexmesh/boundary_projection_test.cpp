@@ -84,11 +84,7 @@ TEST(ProjectBack, NeverPutsAVertexOntoAnotherOfItsQuads) {
 // projected alone, to the bit, and on the sphere.
 TEST(ProjectBack, ManyVerticesAtOnceLandWhereEachLandsAlone) {
   const int n = 8;
-  HexMesh ball = test::hex_grid(n);
-  for (Eigen::Index v = 0; v < ball.V.rows(); ++v) {
-    const Eigen::RowVector3d x = ball.V.row(v) - Eigen::RowVector3d::Constant(n / 2.0);
-    ball.V.row(v) = x.norm() > 0 ? Eigen::RowVector3d(x * (x.lpNorm<Eigen::Infinity>() / x.norm())) : x;
-  }
+  HexMesh ball = test::hex_ball(n);
   const TriMesh sphere = test::sphere_surface(4, n / 2.0);
   const SurfaceProjector closest(sphere);
   std::vector<int> boundary;

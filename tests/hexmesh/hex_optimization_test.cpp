@@ -37,21 +37,10 @@ std::vector<VertexRole> box_roles(const HexMesh& grid, int n) {
   return roles;
 }
 
-// test::hex_grid(n) centred and pulled onto the ball: each vertex x scaled by |x|_inf / |x|_2,
-// so that the boundary is a sphere (smooth where the cube has its edges and corners).
-HexMesh grid_on_ball(int n) {
-  HexMesh m = test::hex_grid(n);
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-    const Eigen::RowVector3d x = m.V.row(v) - Eigen::RowVector3d::Constant(n / 2.0);
-    m.V.row(v) = x.norm() > 0 ? Eigen::RowVector3d(x * (x.lpNorm<Eigen::Infinity>() / x.norm())) : x;
-  }
-  return m;
-}
-
 // Pillowing the ball: one hex per boundary quad between the old boundary, moved inward, and its
 // copy where it was; none inverted, and the new boundary is the copies.
 TEST(Pad, EveryBoundaryQuadGetsAHexOnTheOldBoundary) {
-  const HexMesh ball = grid_on_ball(4);
+  const HexMesh ball = test::hex_ball(4);
   const Eigen::MatrixX4i B = hex_boundary(ball.H);
   for (double depth : {0.25, 0.5}) {
     const Padding p = pad(ball, depth);

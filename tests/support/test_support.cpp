@@ -79,6 +79,15 @@ HexMesh hex_grid(int n) {
   return m;
 }
 
+HexMesh hex_ball(int n) {
+  HexMesh m = hex_grid(n);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    const Eigen::RowVector3d x = m.V.row(v) - Eigen::RowVector3d::Constant(n / 2.0);
+    m.V.row(v) = x.norm() > 0 ? Eigen::RowVector3d(x * (x.lpNorm<Eigen::Infinity>() / x.norm())) : x;
+  }
+  return m;
+}
+
 TriMesh sphere_surface(int subdivisions, double r) {
   std::vector<Eigen::Vector3d> V = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   std::vector<Eigen::Vector3i> F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},

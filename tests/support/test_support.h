@@ -27,6 +27,9 @@ TriMesh box_surface(const Eigen::Vector3d& lo = Eigen::Vector3d::Zero(), const E
 HexMesh unit_hex();
 /// n x n x n grid of unit hexes, VTK order.
 HexMesh hex_grid(int n);
+/// hex_grid(n) centred at the origin and pulled onto the ball of radius n / 2: each vertex x scaled
+/// by |x|_inf / |x|_2, so that the boundary is a sphere (smooth where the cube has its edges).
+HexMesh hex_ball(int n);
 /// Regular octahedron-subdivided sphere of radius r, outward.
 TriMesh sphere_surface(int subdivisions, double r = 1.0);
 /// Torus of radii R > r with n x m quads split in two, outward.

@@ -84,8 +84,8 @@ TEST(BarrierEnergy, FourTetsAtOnceAreEachTetAloneToTheBit) {
   }
 }
 
-// The energy of untangle_energy() is this one: references of the regular tet of each tet's
-// volume, scaled to the image's volume; computed here term by term from the formula with std::cbrt.
+// The energy is the formula of untangle.h, computed here term by term with Eigen's determinant
+// and std::pow for chi^(-2/3).
 TEST(BarrierEnergy, IsTheTermsOfTheFormula) {
   const TetMesh grid = test::tet_grid(4);
   const BarrierReference ref = random_reference(grid.T.rows(), 11);
