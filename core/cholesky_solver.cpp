@@ -5,10 +5,27 @@
 
 #include "error.h"
 
+// OpenBLAS's own thread count (weak: absent with another BLAS, then nothing is set).
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+
 namespace polyhex {
 namespace {
 std::atomic<long> g_factorizations{0};
+
+// CHOLMOD's supernodal factorization and solves call BLAS on each supernode. OpenBLAS splits
+// those calls over as many threads as the machine has cores, which makes the bits of a solve
+// depend on the machine (bunny's hex run at 25,000 cells: its first hex untangling left 288
+// inverted corners with OpenBLAS on 2 threads, 275 on 1, and the hexes differed by up to 1.4% of
+// the diagonal), and its idle threads spin: that run spent 42 s in the kernel with 2 threads, 3.7 s
+// with one, in the same wall time (92 / 90 s). The pipeline's parallelism is its own (core/parallel).
+void single_threaded_blas() {
+  static const bool done = [] {
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)done;
 }
+}  // namespace
 
 // Below this order the simplicial factorization: the supernodes of small (surface patch) systems
 // are small, and threaded BLAS calls on them cost more than they save.
@@ -27,6 +44,7 @@ CholeskySolver::CholeskySolver(const Eigen::SparseMatrix<double>& A) : impl_(std
     throw SolverError("Cholesky: matrix must be square and non-empty, got " + std::to_string(A.rows()) + " x " +
                       std::to_string(A.cols()));
   impl_->n = A.rows();
+  single_threaded_blas();
   if (impl_->use_supernodal()) impl_->supernodal.compute(A);
   else impl_->simplicial.compute(A);
   ++g_factorizations;
