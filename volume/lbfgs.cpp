@@ -129,8 +129,12 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
   // Correction pairs (s, y) and, with a preconditioner, Py = P^-1 y, newest last. P is linear, so
   // P^-1 y = P^-1 g_next - P^-1 g and P^-1 of the two-loop vector q = -g - sum a_i y_i is
   // P^-1 (-g) - sum a_i P^-1 y_i: one solve per iteration (P^-1 g at the new point), not two.
+  // sy = s . y, computed once: both loops divide by it for every pair at every iteration (20 of
+  // the 43 dot products of an iteration with 10 pairs; y . s has the same bits, the products
+  // commuting and the sum running in the same order).
   struct Pair {
     Eigen::VectorXd s, y, Py;
+    double sy = 0;
   };
   std::deque<Pair> pairs;
   std::vector<double> a(static_cast<size_t>(std::max(opt.memory, 1)));
@@ -150,23 +154,31 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
     Eigen::VectorXd d = -cur.g;
     for (int i = static_cast<int>(pairs.size()) - 1; i >= 0; --i) {
       const Pair& p = pairs[static_cast<size_t>(i)];
-      a[static_cast<size_t>(i)] = p.s.dot(d) / p.y.dot(p.s);
+      a[static_cast<size_t>(i)] = p.s.dot(d) / p.sy;
       d -= a[static_cast<size_t>(i)] * p.y;
     }
     if (precondition) {
-      d = -Pg;
-      for (size_t i = 0; i < pairs.size(); ++i) d -= a[i] * pairs[i].Py;
+      // d = -Pg - sum a_i Py_i in one pass over the vectors, each entry's operations in the order
+      // of one d -= a_i Py_i after the other (the same bits).
+      const size_t m = pairs.size();
+      std::vector<const double*> Py(m);
+      for (size_t i = 0; i < m; ++i) Py[i] = pairs[i].Py.data();
+      for (Eigen::Index k = 0; k < d.size(); ++k) {
+        double v = -Pg[k];
+        for (size_t i = 0; i < m; ++i) v -= a[i] * Py[i][k];
+        d[k] = v;
+      }
     }
     double alpha = 1;
     if (!pairs.empty()) {
       const Pair& p = pairs.back();
-      d *= p.s.dot(p.y) / (precondition ? p.y.dot(p.Py) : p.y.squaredNorm());
+      d *= p.sy / (precondition ? p.y.dot(p.Py) : p.y.squaredNorm());
     } else {
       alpha = opt.first_step / d.lpNorm<Eigen::Infinity>();
     }
     for (size_t i = 0; i < pairs.size(); ++i) {
       const Pair& p = pairs[i];
-      d += (a[i] - p.y.dot(d) / p.y.dot(p.s)) * p.s;
+      d += (a[i] - p.y.dot(d) / p.sy) * p.s;
     }
     cur.slope = cur.g.dot(d);
     if (!(cur.slope < 0)) {  // not a descent direction: restart from steepest descent
@@ -187,7 +199,7 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
     Eigen::VectorXd s = next.x - cur.x, y = next.g - cur.g;
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
-      pairs.push_back({std::move(s), std::move(y), {}});
+      pairs.push_back({std::move(s), std::move(y), {}, sy});
       if (static_cast<int>(pairs.size()) > std::max(opt.memory, 1)) pairs.pop_front();
       pending = precondition != nullptr;
     }
