@@ -129,9 +129,9 @@ LbfgsResult minimize_lbfgs(const Objective& f, const Eigen::VectorXd& x0, const 
   // Correction pairs (s, y) and, with a preconditioner, Py = P^-1 y, newest last. P is linear, so
   // P^-1 y = P^-1 g_next - P^-1 g and P^-1 of the two-loop vector q = -g - sum a_i y_i is
   // P^-1 (-g) - sum a_i P^-1 y_i: one solve per iteration (P^-1 g at the new point), not two.
-  // sy = s . y, computed once: both loops divide by it for every pair at every iteration (20 of
-  // the 43 dot products of an iteration with 10 pairs; y . s has the same bits, the products
-  // commuting and the sum running in the same order).
+  // sy = s . y, computed once: both loops divide by it for every pair at every iteration and the
+  // scaling by the newest (21 of the 43 dot products of an iteration with 10 pairs; y . s has the
+  // same bits, the products commuting and the sum running in the same order).
   struct Pair {
     Eigen::VectorXd s, y, Py;
     double sy = 0;
