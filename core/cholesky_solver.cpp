@@ -28,7 +28,8 @@ void single_threaded_blas() {
 }  // namespace
 
 // Below this order the simplicial factorization: the supernodes of small (surface patch) systems
-// are small, and threaded BLAS calls on them cost more than they save.
+// are small, and BLAS calls on them cost more than they save (measured while OpenBLAS still ran
+// on all cores).
 constexpr Eigen::Index kSupernodalFrom = 20000;
 
 struct CholeskySolver::Impl {

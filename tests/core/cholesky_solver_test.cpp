@@ -6,6 +6,9 @@
 
 #include "core/error.h"
 
+// OpenBLAS's thread count, when OpenBLAS is the BLAS (weak: null otherwise).
+extern "C" int openblas_get_num_threads() __attribute__((weak));
+
 namespace polyhex {
 namespace {
 
@@ -50,6 +53,17 @@ TEST(CholeskySolver, InterleavedSolveMatchesTheColumnSolve) {
     ASSERT_LT((g.segment<3>(3 * i) - X.row(i).transpose()).cwiseAbs().maxCoeff(), 1e-10) << "row " << i;
   Eigen::VectorXd wrong(3 * A.rows() - 1);
   EXPECT_THROW(solver.solve_interleaved(wrong), SolverError);
+}
+
+TEST(CholeskySolver, BlasRunsOnOneThreadOnceAFactorizationRan) {
+  // A supernodal factorization (order >= 20,000) of which the bits would otherwise depend on the
+  // machine's core count.
+  const auto A = grid_laplacian(150);
+  const CholeskySolver solver(A);
+  if (!openblas_get_num_threads) GTEST_SKIP() << "the BLAS is not OpenBLAS";
+  EXPECT_EQ(openblas_get_num_threads(), 1);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  EXPECT_LT((A * solver.solve(B) - B).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(CholeskySolver, RejectsIndefiniteAndMismatchedInput) {
