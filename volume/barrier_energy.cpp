@@ -211,25 +211,61 @@ void BarrierReference::pack() {
   }
 }
 
+// What one call needs besides its inputs, kept from call to call on the calling thread: buffers
+// of a few MB allocated afresh each call cost their page faults and zeroing again (a 262,144-tet
+// hex grid: 10% of a call single-threaded).
+struct Workspace {
+  std::vector<Partial> parts;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rows;
+  bool busy = false;
+};
+
 double barrier_energy(const Eigen::MatrixX4i& T, const BarrierReference& ref, const Eigen::MatrixX3d& X, double eps,
                       double lambda, Eigen::MatrixX3d* grad, double* min_det, int* nonpositive) {
   // A fixed number of blocks summed in block order: the same sums whatever the thread count.
   constexpr Eigen::Index kBlocks = 4;
   const Eigen::Index n = T.rows(), blocks = n >= 4096 ? kBlocks : 1;
-  std::vector<Partial> parts(static_cast<size_t>(blocks));
-  const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rows = X;
-  Inputs in{{T.col(0).data(), T.col(1).data(), T.col(2).data(), T.col(3).data()}, rows.data(), &ref, eps, lambda};
+  // A call nested in another on the same thread (a task run while a parallel loop waits) gets
+  // its own workspace.
+  thread_local Workspace kept;
+  Workspace own;
+  Workspace& ws = kept.busy ? own : kept;
+  ws.busy = true;
+  struct Release {
+    Workspace& w;
+    ~Release() { w.busy = false; }
+  } release{ws};
+  ws.parts.resize(static_cast<size_t>(blocks));
+  for (Partial& p : ws.parts) {
+    p.E = 0;
+    p.dmin = std::numeric_limits<double>::infinity();
+    p.nonpositive = 0;
+  }
+  ws.rows = X;
+  Inputs in{{T.col(0).data(), T.col(1).data(), T.col(2).data(), T.col(3).data()}, ws.rows.data(), &ref, eps, lambda};
   parallel_blocks(blocks, [&](long b) {
-    accumulate(in, rows.rows(), n * b / blocks, n * (b + 1) / blocks, grad != nullptr, parts[static_cast<size_t>(b)]);
+    accumulate(in, ws.rows.rows(), n * b / blocks, n * (b + 1) / blocks, grad != nullptr, ws.parts[static_cast<size_t>(b)]);
   });
   double E = 0, dmin = std::numeric_limits<double>::infinity();
   int count = 0;
-  if (grad) grad->setZero(X.rows(), 3);
-  for (const Partial& p : parts) {
+  for (const Partial& p : ws.parts) {
     E += p.E;
     dmin = std::min(dmin, p.dmin);
     count += p.nonpositive;
-    if (grad) *grad += p.grad;
+  }
+  if (grad) {
+    // Each entry 0 + the blocks' partial gradients in block order, rows split over the threads.
+    const Eigen::Index rows = X.rows();
+    grad->resize(rows, 3);
+    const long chunks = rows >= 4096 ? kBlocks : 1;
+    parallel_blocks(chunks, [&](long c) {
+      for (Eigen::Index r = rows * c / chunks; r < rows * (c + 1) / chunks; ++r)
+        for (int k = 0; k < 3; ++k) {
+          double sum = 0;
+          for (const Partial& p : ws.parts) sum += p.grad(r, k);
+          (*grad)(r, k) = sum;
+        }
+    });
   }
   if (min_det) *min_det = dmin;
   if (nonpositive) *nonpositive = count;

@@ -84,6 +84,32 @@ TEST(BarrierEnergy, FourTetsAtOnceAreEachTetAloneToTheBit) {
   }
 }
 
+// barrier_energy() keeps its buffers from one call to the next on a thread: a call made after
+// calls on other meshes (fewer vertices, more, with and without the gradient) gives the bits of
+// the same call made first, over four blocks and their gradients summed.
+TEST(BarrierEnergy, ACallAfterOthersGivesTheBitsOfTheFirst) {
+  const TetMesh big = test::tet_grid(12);  // 10,368 tets: four blocks
+  const TetMesh small = test::tet_grid(3);
+  const BarrierReference big_ref = random_reference(big.T.rows(), 17), small_ref = random_reference(small.T.rows(), 19);
+  const Eigen::MatrixX3d X = jittered(big, 23), Y = jittered(small, 29);
+  Eigen::MatrixX3d first, again, other;
+  double first_det = 0, again_det = 0, other_det = 0;
+  int first_count = 0, again_count = 0;
+  const double E = barrier_energy(big.T, big_ref, X, 1e-3, 0.5, &first, &first_det, &first_count);
+  barrier_energy(small.T, small_ref, Y, 1e-3, 0.5, &other, &other_det);
+  barrier_energy(big.T, big_ref, X, 0.2, 0.5, nullptr, &other_det);
+  barrier_energy(small.T, small_ref, Y, 0.2, 0.5, &other, &other_det);
+  const double E_again = barrier_energy(big.T, big_ref, X, 1e-3, 0.5, &again, &again_det, &again_count);
+  EXPECT_TRUE(same_bits(E, E_again)) << E << " against " << E_again;
+  EXPECT_TRUE(same_bits(first_det, again_det));
+  EXPECT_EQ(first_count, again_count);
+  EXPECT_GT(first_count, 0);
+  ASSERT_EQ(again.rows(), X.rows());
+  for (Eigen::Index v = 0; v < X.rows(); ++v)
+    for (int c = 0; c < 3; ++c) ASSERT_TRUE(same_bits(first(v, c), again(v, c))) << "vertex " << v;
+  EXPECT_GT(first.norm(), 0);
+}
+
 // The energy is the formula of untangle.h, computed here term by term with Eigen's determinant
 // and std::pow for chi^(-2/3).
 TEST(BarrierEnergy, IsTheTermsOfTheFormula) {
