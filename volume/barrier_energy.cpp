@@ -212,8 +212,9 @@ void BarrierReference::pack() {
 }
 
 // What one call needs besides its inputs, kept from call to call on the calling thread: buffers
-// of a few MB allocated afresh each call cost their page faults and zeroing again (a 262,144-tet
-// hex grid: 10% of a call single-threaded).
+// of a few MB allocated afresh each call cost their page faults and zeroing again (about 8% of a
+// single-threaded call on a 262,144-tet hex grid in a profile; with the gradient summed on both
+// threads, 6.1-6.7 -> 4.7-6.1 ms a call there).
 struct Workspace {
   std::vector<Partial> parts;
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rows;
