@@ -298,12 +298,16 @@ UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3
 UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
                                    int rings, const UntangleOptions& opt, const Preconditioner& precondition) {
   if (rings <= 0) return untangle(mesh, image, is_fixed, opt, precondition);
-  // A fold that the fixed ring locks is given up as soon as E doubles (max_energy_growth): in
-  // bunny's hex run at 10,000 cells, where the local untangling succeeds (73,389 of 109,919 tets),
-  // E grew by 13% at most; armadillo's, which fails, had doubled after 6 outer iterations and went
-  // on for 30 more (62 s instead of 258 s on the machine of 2026-12-19).
+  // A fold that the fixed ring locks is given up as soon as E grows by a quarter (max_energy_growth).
+  // The volume maps of the bench at 10,000 cells (a throwaway trace): where the local untangling
+  // succeeds, E grew by 13% at most (bunny, 73,389 of 109,919 tets; kitten 3.7%, spot 4%, 3holes
+  // 5%, two-torus none); where it fails, E passed 25% long before the local untangling stopped at
+  // twice its first value (the bound before) or on the stall rule: fandisk after 7 of its 19 outer
+  // iterations (31 s of local untangling in all), horse 7 of 18, goathead 8 of 12, armadillo 3
+  // of 7, rockerarm 2 of 3. The whole untangling that follows a failed local one starts from
+  // `image`, so its result does not depend on when the local one gave up.
   UntangleOptions local = opt;
-  if (!(local.max_energy_growth > 0)) local.max_energy_growth = 2;
+  if (!(local.max_energy_growth > 0)) local.max_energy_growth = 1.25;
   const UntangleResult near = untangle_near_inverted(mesh, image, is_fixed, rings, local);
   if (near.inverted_after == 0) return near;
   // From the start, not from the local result: armadillo's volume map (380,179 tets, 15,030
