@@ -22,7 +22,9 @@ struct BarrierReference {
 /// *nonpositive. Every tet's terms are the same floating-point operations in the same order,
 /// whether it is evaluated alone or in a lane of four (and on every x86-64 with or without AVX2),
 /// and the tets are summed in a fixed order of blocks: the result does not depend on the thread
-/// count, on scheduling, nor on the machine. `ref` must be packed.
+/// count, on scheduling, nor on the machine. `ref` must be packed. Its buffers (4 partial
+/// gradients and a copy of X, 5 x #X x 3 doubles) stay allocated on the calling thread for the
+/// next call.
 double barrier_energy(const Eigen::MatrixX4i& T, const BarrierReference& ref, const Eigen::MatrixX3d& X, double eps,
                       double lambda, Eigen::MatrixX3d* grad, double* min_det, int* nonpositive = nullptr);
 
