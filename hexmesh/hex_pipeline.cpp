@@ -162,6 +162,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // the higher mean scaled Jacobian) is kept. (Releasing the regions around them once more, aiming
   // at cubes, kept no region on bunny or fandisk, the two meshes where it happens.)
   UntangleOptions hex_untangle = opt.volume.untangle;
+  hex_untangle.max_fold_free_outer = 0;  // the volume map's cap; the hexes stop on the rules below
   // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
   // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
   // at 10,000 cells with sliding, the quality of the 9 meshes that mesh is the same within the

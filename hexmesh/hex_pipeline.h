@@ -19,11 +19,18 @@ namespace polyhex {
 /// Its untangling stops once fold-free and an outer iteration lowers the energy by less than 0.1%
 /// (the volume map alone, volmap, keeps 1e-5): the hexes are untangled and smoothed on their own
 /// afterwards, and the polish between (bunny at 10,000 cells: 20 of 32 outer iterations after the
-/// last fold, lowering E by 1.2% in all) cost most of the volume map's time.
+/// last fold, lowering E by 1.2% in all) cost most of the volume map's time. And it stops after 4
+/// outer iterations that end fold-free whatever they still gain: that tail depends on round-off
+/// (bunny's local untangling at 10,000 cells ran 3 of them; with the round-off of another CHOLMOD
+/// configuration, 12, all but the last lowering E by 0.1-0.5%: 4,200 L-BFGS steps instead of
+/// 2,325). On the 11 meshes of bench/hex.md at 10,000 cells no untangling of the volume map or
+/// after quantizing ran more than 4 (goathead's whole one; bunny's 3 and 3, rockerarm's 3, all
+/// others 2 or fewer): none of their hexes changes.
 inline VolumeMapOptions lenient_volume() {
   VolumeMapOptions v;
   v.max_inverted_fraction = 1e-3;
   v.untangle.energy_tolerance = 1e-3;
+  v.untangle.max_fold_free_outer = 4;
   return v;
 }
 

@@ -171,6 +171,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const BarrierReference& ref, const
   // 14,165 inverted tets after passing 3,665).
   int fewest_inverted = result.inverted_before, stalled = 0, last_inverted = result.inverted_before;
   double first_E = 0;
+  int fold_free_outer = 0;  // outer iterations that ended without an inverted tet
   Eigen::MatrixX3d best = X;
   if (!free_vertices.empty()) {
     for (int outer = 0; outer < opt.max_outer && seconds_since(start) < opt.max_seconds; ++outer) {
@@ -189,7 +190,9 @@ UntangleResult run(const Eigen::MatrixX4i& T, const BarrierReference& ref, const
       ++result.iterations;
       result.eps = eps;
       const double E = barrier_energy(T, ref, X, eps, opt.lambda, nullptr, &min_det);
-      if (min_det > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) {
+      if (min_det > 0) ++fold_free_outer;
+      if (min_det > 0 && (std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E) ||
+                          (opt.max_fold_free_outer > 0 && fold_free_outer >= opt.max_fold_free_outer))) {
         last_inverted = 0;
         break;
       }

@@ -34,6 +34,9 @@ struct UntangleOptions {
   /// 7.7 / 4.9 s.
   double min_sigma = 0.6;
   double energy_tolerance = 1e-5;  ///< stop once fold-free and an outer iteration lowers E by less (relative)
+  /// > 0: also stop after this many outer iterations that ended fold-free, however much they still
+  /// lower E.
+  int max_fold_free_outer = 0;
   double inner_tolerance = 1e-9;   ///< L-BFGS stops when a step lowers E by less (relative), or
                                    ///< when max |gradient| fell by this factor
   int lbfgs_memory = 10;        ///< L-BFGS correction pairs

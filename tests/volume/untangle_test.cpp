@@ -158,6 +158,29 @@ TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
   expect_fixed_rows_identical(r.image, image, fixed);
 }
 
+// Once fold-free, an untangling whose energy keeps falling by more than energy_tolerance (here 0)
+// stops after max_fold_free_outer outer iterations without an inverted tet: each one more costs
+// exactly one more outer iteration, and the result stays fold-free.
+TEST(Untangle, StopsAfterTheGivenNumberOfFoldFreeOuterIterations) {
+  const TetMesh m = test::tet_grid(5, 0.2);
+  const std::vector<char> fixed = boundary_flags(m);
+  const Eigen::MatrixX3d image = scrambled_interior(m, fixed);
+  UntangleOptions opt;
+  opt.max_inner = 20;
+  opt.energy_tolerance = 0;
+  opt.max_outer = 40;
+  const UntangleResult uncapped = untangle(m, image, fixed, opt);
+  opt.max_fold_free_outer = 1;
+  const UntangleResult first = untangle(m, image, fixed, opt);
+  opt.max_fold_free_outer = 3;
+  const UntangleResult third = untangle(m, image, fixed, opt);
+  std::cout << "fold-free after " << first.iterations << " outer iterations; uncapped " << uncapped.iterations << "\n";
+  for (const UntangleResult* r : {&uncapped, &first, &third}) EXPECT_EQ(r->inverted_after, 0);
+  EXPECT_EQ(third.iterations, first.iterations + 2);
+  EXPECT_GT(uncapped.iterations, third.iterations);
+  expect_fixed_rows_identical(third.image, image, fixed);
+}
+
 // With few L-BFGS steps per outer iteration the count of inverted tets creeps down; an outer
 // iteration that lowers it by less than min_outer_progress of the fewest so far counts as stalled,
 // and the iterate with the fewest is the one returned.
