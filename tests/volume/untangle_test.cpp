@@ -136,20 +136,26 @@ TEST(Untangle, UnfoldsAVertexPushedThroughItsNeighbours) {
   expect_fixed_rows_identical(r.image, image, fixed);
 }
 
-// A grid of [0, 1]^3 with its free vertices scattered at random inside the cube (a fixed seed).
-Eigen::MatrixX3d scrambled_interior(const TetMesh& m, const std::vector<char>& fixed) {
+// A 5^3 grid of [0, 1]^3, its boundary fixed and its free vertices scattered at random inside the
+// cube (a fixed seed).
+struct ScrambledGrid {
+  TetMesh m;
+  std::vector<char> fixed;
+  Eigen::MatrixX3d image;
+};
+ScrambledGrid scrambled_grid() {
+  ScrambledGrid g{test::tet_grid(5, 0.2), {}, {}};
+  g.fixed = boundary_flags(g.m);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0.05, 0.95);
-  Eigen::MatrixX3d image = m.V;
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
-    if (!fixed[static_cast<size_t>(v)]) image.row(v) << U(rng), U(rng), U(rng);
-  return image;
+  g.image = g.m.V;
+  for (Eigen::Index v = 0; v < g.m.V.rows(); ++v)
+    if (!g.fixed[static_cast<size_t>(v)]) g.image.row(v) << U(rng), U(rng), U(rng);
+  return g;
 }
 
 TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
-  const TetMesh m = test::tet_grid(5, 0.2);
-  const std::vector<char> fixed = boundary_flags(m);
-  const Eigen::MatrixX3d image = scrambled_interior(m, fixed);
+  const auto [m, fixed, image] = scrambled_grid();
   const UntangleResult r = untangle(m, image, fixed);
   std::cout << "scrambled grid: " << m.T.rows() << " tets, inverted " << r.inverted_before << " -> "
             << r.inverted_after << " in " << r.iterations << " outer / " << r.inner_iterations << " L-BFGS iterations\n";
@@ -162,9 +168,7 @@ TEST(Untangle, UnfoldsARandomlyScrambledInterior) {
 // stops after max_fold_free_outer outer iterations without an inverted tet: each one more costs
 // exactly one more outer iteration, and the result stays fold-free.
 TEST(Untangle, StopsAfterTheGivenNumberOfFoldFreeOuterIterations) {
-  const TetMesh m = test::tet_grid(5, 0.2);
-  const std::vector<char> fixed = boundary_flags(m);
-  const Eigen::MatrixX3d image = scrambled_interior(m, fixed);
+  const auto [m, fixed, image] = scrambled_grid();
   UntangleOptions opt;
   opt.max_inner = 20;
   opt.energy_tolerance = 0;
@@ -185,9 +189,7 @@ TEST(Untangle, StopsAfterTheGivenNumberOfFoldFreeOuterIterations) {
 // iteration that lowers it by less than min_outer_progress of the fewest so far counts as stalled,
 // and the iterate with the fewest is the one returned.
 TEST(Untangle, ACountThatCreepsDownCountsAsStalled) {
-  const TetMesh m = test::tet_grid(5, 0.2);
-  const std::vector<char> fixed = boundary_flags(m);
-  const Eigen::MatrixX3d image = scrambled_interior(m, fixed);
+  const auto [m, fixed, image] = scrambled_grid();
   UntangleOptions slow;
   slow.max_inner = 5;
   slow.max_outer = 200;
