@@ -44,8 +44,9 @@ class LocalSurface {
 
   /// What one walk marks and queues: one per thread.
   struct Walk {
-    explicit Walk(const LocalSurface& s) : stamp(static_cast<size_t>(s.s_.F.rows()), 0) {}
-    std::vector<int> stamp, queue;
+    explicit Walk(const LocalSurface& s)
+        : stamp(static_cast<size_t>(s.s_.F.rows()), 0), vertex_stamp(static_cast<size_t>(s.s_.V.rows()), 0) {}
+    std::vector<int> stamp, vertex_stamp, queue;
     int tick = 0;
   };
 
@@ -76,8 +77,13 @@ class LocalSurface {
       const double centre_distance = (centre_.row(f).transpose() - x0).norm();
       if (centre_distance - radius_[f] > reach) continue;
       if (centre_distance + radius_[f] > reach && (closest_on(f, x0) - x0).norm() > reach) continue;
+      // The triangles around each vertex are queued at the first triangle within reach that has
+      // it; at the next ones they are all queued already (so the queue is the one of scanning
+      // them again, in the same order, without the scans).
       for (int k = 0; k < 3; ++k) {
         const int v = s_.F(f, k);
+        if (walk.vertex_stamp[static_cast<size_t>(v)] == tick) continue;
+        walk.vertex_stamp[static_cast<size_t>(v)] = tick;
         for (int i = offset_[v]; i < offset_[v + 1]; ++i)
           if (stamp[faces_[i]] != tick) {
             stamp[faces_[i]] = tick;
