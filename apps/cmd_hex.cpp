@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/error.h"
 #include "core/progress.h"
 #include "hexmesh/hex_pipeline.h"
 #include "io/atomic_file.h"
@@ -54,7 +55,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double untangle_seconds = UntangleOptions{}.max_seconds;
     double alpha = 1.0;
     int optimize_rounds = HexPipelineOptions{}.optimize_rounds;
-    bool no_align = false, no_padding = false, cube_targets = false, no_sliding = false, strict_corners = false;
+    bool no_align = false, no_padding = false, cube_targets = false, no_sliding = false, strict_corners = false,
+         strict_inverted = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -67,6 +69,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_option("--surface-quads", args->quads, "write the boundary quads of the hex mesh (.vtp)");
   sub->add_flag("--strict-corners", args->strict_corners,
                 "exit 3 when no polycube fits the corner budget (default: take the one with the fewest corners found)");
+  sub->add_flag("--strict-inverted", args->strict_inverted,
+                "exit 3, writing nothing, when hexes stay inverted (default: write them, with a warning naming the worst)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
   sub->add_option("--alpha", args->alpha, "weight of the area term of the surface map's optimization")->capture_default_str();
@@ -122,6 +126,17 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                             ": thin parts that have no part of the polycube of their own get few hexes, whose flat "
                             "boundary cuts them off (--keep DIR writes surface_distance.vtp to see where)");
             }
+            const WorstHex worst = worst_hex(r.hexes.hex, r.scaled_jacobian);
+            if (r.quality.inverted > 0) {
+              std::ostringstream what;
+              what << r.quality.inverted << " of " << r.quality.cells
+                   << " hexes stay inverted (scaled Jacobian <= 0); the worst, hex " << worst.index << " at ("
+                   << worst.centre.x() << ", " << worst.centre.y() << ", " << worst.centre.z() << "), has "
+                   << worst.scaled_jacobian;
+              if (args->strict_inverted) throw MeshingError("hex optimization: " + what.str());
+              progress.warn(what.str() + ": FEM solvers reject inverted elements (cell data scaled_jacobian shows "
+                            "them; --strict-inverted exits 3 instead of writing them)");
+            }
             progress.stage("write");
             VolumeMesh hex = volume_mesh(r.hexes.hex);
             hex.cell_data.push_back({"scaled_jacobian", r.scaled_jacobian, false});
@@ -140,6 +155,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 {"hex",
                  {{"cells", r.quality.cells}, {"vertices", r.hexes.hex.V.rows()}, {"min_scaled_jacobian", r.quality.min},
                   {"mean_scaled_jacobian", r.quality.mean}, {"inverted", r.quality.inverted},
+                  {"worst_hex", worst_hex_json(worst)},
                   {"hausdorff_relative", r.hausdorff_relative},
                   {"far_surface_fraction", r.fidelity.far_area_fraction},
                   {"far_surface_tolerance_relative", opt.fidelity_tolerance},

@@ -8,6 +8,7 @@
 #include "core/progress.h"
 #include "hexmesh/hex_quality.h"
 #include "io/mesh_io.h"
+#include "report.h"
 
 namespace polyhex::app {
 
@@ -27,7 +28,10 @@ Command add_quality(CLI::App& app, const GlobalOptions& g) {
             if (m.H.rows() == 0)
               throw InvalidInput(args->path + ": contains no hexahedra (" + std::to_string(m.T.rows()) + " tetrahedra)");
             progress.stage("quality");
-            const QualityReport q = quality_report(scaled_jacobians(HexMesh{m.V, m.H}));
+            const HexMesh hexes{m.V, m.H};
+            const Eigen::VectorXd sj = scaled_jacobians(hexes);
+            const QualityReport q = quality_report(sj);
+            const WorstHex worst = worst_hex(hexes, sj);
             progress.done();
             if (args->json) {
               nlohmann::json j = {{"path", args->path},
@@ -37,12 +41,15 @@ Command add_quality(CLI::App& app, const GlobalOptions& g) {
                                   {"max_scaled_jacobian", q.max},
                                   {"stdev_scaled_jacobian", q.stdev},
                                   {"inverted", q.inverted},
-                                  {"histogram", q.histogram}};
+                                  {"histogram", q.histogram},
+                                  {"worst_hex", worst_hex_json(worst)}};
               if (m.T.rows()) j["ignored_tetrahedra"] = m.T.rows();
               std::cout << j.dump(2) << "\n";
             } else {
               std::printf("%s: %d hexes\n  scaled Jacobian min %.6f  mean %.6f  max %.6f  stdev %.6f\n  inverted %d\n",
                           args->path.c_str(), q.cells, q.min, q.mean, q.max, q.stdev, q.inverted);
+              std::printf("  worst hex %ld at (%g, %g, %g)\n", static_cast<long>(worst.index), worst.centre.x(),
+                          worst.centre.y(), worst.centre.z());
               for (int b = 0; b < 10; ++b)
                 std::printf("  [%5.2f, %5.2f%c %d\n", -1.0 + 0.2 * b, -0.8 + 0.2 * b, b == 9 ? ']' : ')', q.histogram[b]);
             }

@@ -168,4 +168,9 @@ nlohmann::json volume_map_json(const VolumeMap& vm) {
           {"needle_edges", vm.needle_edges}};
 }
 
+nlohmann::json worst_hex_json(const WorstHex& w) {
+  if (w.index < 0) return nullptr;
+  return {{"index", w.index}, {"scaled_jacobian", w.scaled_jacobian}, {"centre", {w.centre.x(), w.centre.y(), w.centre.z()}}};
+}
+
 }  // namespace polyhex::app

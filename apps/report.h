@@ -9,6 +9,7 @@
 
 #include "core/mesh.h"
 #include "core/progress.h"
+#include "hexmesh/hex_quality.h"
 #include "io/surface_validation.h"
 #include "surface/polycube_map.h"
 #include "volume/volume_map.h"
@@ -53,5 +54,8 @@ nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget);
 nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices);
 /// The report's "volume_map" object (the fields `volmap` and `hex` share) for a volume-stage result.
 nlohmann::json volume_map_json(const VolumeMap& vm);
+/// The "worst_hex" object of the `hex` report and of `quality --json`: index, scaled_jacobian,
+/// centre (null for a mesh without hexes).
+nlohmann::json worst_hex_json(const WorstHex& w);
 
 }  // namespace polyhex::app

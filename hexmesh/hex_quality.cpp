@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <string>
+
+#include "core/error.h"
 
 namespace polyhex {
 namespace {
@@ -58,6 +61,17 @@ QualityReport quality_report(const Eigen::VectorXd& sj) {
     ++r.histogram[bin];
   }
   return r;
+}
+
+WorstHex worst_hex(const HexMesh& mesh, const Eigen::VectorXd& sj) {
+  if (sj.size() != mesh.H.rows())
+    throw InvalidInput("worst_hex: " + std::to_string(sj.size()) + " scaled Jacobians for " + std::to_string(mesh.H.rows()) +
+                       " hexes");
+  WorstHex w;
+  if (sj.size() == 0) return w;
+  w.scaled_jacobian = sj.minCoeff(&w.index);
+  for (int k = 0; k < 8; ++k) w.centre += mesh.V.row(mesh.H(w.index, k)).transpose() / 8;
+  return w;
 }
 
 }  // namespace polyhex

@@ -34,4 +34,14 @@ struct QualityReport {
 /// Summary statistics of per-cell scaled Jacobians.
 QualityReport quality_report(const Eigen::VectorXd& scaled_jacobian);
 
+/// Where the worst hex is, for users to find it: the first hex of lowest scaled Jacobian.
+struct WorstHex {
+  Eigen::Index index = -1;                             ///< -1 for a mesh without hexes
+  double scaled_jacobian = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();    ///< mean of its 8 vertices
+};
+/// @param scaled_jacobian  #H, as scaled_jacobians(mesh) gives it
+/// @throws InvalidInput if scaled_jacobian does not have #H entries
+WorstHex worst_hex(const HexMesh& mesh, const Eigen::VectorXd& scaled_jacobian);
+
 }  // namespace polyhex

@@ -118,6 +118,9 @@ TEST(Cli, QualityAndConvert) {
   EXPECT_EQ(j["cells"], 27);
   EXPECT_EQ(j["inverted"], 1);
   EXPECT_EQ(j["max_scaled_jacobian"], 1.0);
+  EXPECT_EQ(j["worst_hex"]["index"], 0) << "the hex of vertex 0";
+  EXPECT_EQ(j["worst_hex"]["scaled_jacobian"], j["min_scaled_jacobian"]);
+  EXPECT_LE(j["worst_hex"]["scaled_jacobian"].get<double>(), 0);
   EXPECT_EQ(j["histogram"].size(), 10u);
   int total = 0;
   for (int c : j["histogram"]) total += c;
@@ -261,7 +264,12 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   // The quality command agrees with the report.
   const auto q = run_polyhex("--quiet quality --json " + dir + "/sphere.vtk");
   ASSERT_EQ(q.exit_code, 0) << q.err;
-  EXPECT_NEAR(nlohmann::json::parse(q.out)["mean_scaled_jacobian"].get<double>(), j["hex"]["mean_scaled_jacobian"].get<double>(), 1e-9);
+  const auto jq = nlohmann::json::parse(q.out);
+  EXPECT_NEAR(jq["mean_scaled_jacobian"].get<double>(), j["hex"]["mean_scaled_jacobian"].get<double>(), 1e-9);
+  // Both name the worst hex: the same one, with the minimum.
+  EXPECT_EQ(jq["worst_hex"]["index"], j["hex"]["worst_hex"]["index"]);
+  EXPECT_NEAR(j["hex"]["worst_hex"]["scaled_jacobian"].get<double>(), j["hex"]["min_scaled_jacobian"].get<double>(), 1e-15);
+  EXPECT_EQ(j["hex"]["worst_hex"]["centre"].size(), 3u);
   // Box targets by default; cube ones only in the fallback, which the report names and counts.
   const int cube_hexes = j["hex"]["cube_target_hexes"];
   EXPECT_EQ(j["hex"]["targets"], cube_hexes == 0 ? "box" : cube_hexes == j["hex"]["cells"] ? "cube" : "mixed");
@@ -270,7 +278,7 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   if (cube_hexes > 0) {
     EXPECT_TRUE(j["hex"]["cube_targets_tried"].get<bool>());
   }
-  const auto c = run_polyhex("--quiet hex " + dir + "/sphere.off -o " + dir + "/cubes.vtu --corners 8 --cells 2000 --cube-targets --report " +
+  const auto c = run_polyhex("--quiet hex " + dir + "/sphere.off -o " + dir + "/cubes.vtu --corners 8 --cells 2000 --cube-targets --strict-inverted --report " +
                              dir + "/cubes.json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto jc = nlohmann::json::parse(test::read_file(dir + "/cubes.json"));

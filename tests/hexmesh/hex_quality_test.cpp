@@ -11,6 +11,7 @@
 
 #include <random>
 
+#include "core/error.h"
 #include "support/test_support.h"
 
 namespace polyhex {
@@ -83,6 +84,26 @@ TEST(HexQuality, InvertedAndDegenerateHexesScoreNonPositive) {
   EXPECT_EQ(r.histogram[5], 1);
   EXPECT_EQ(r.histogram[9], 1);
   EXPECT_NEAR(r.stdev, std::sqrt(2.0 / 3.0), 1e-15);
+}
+
+TEST(HexQuality, WorstHexIsTheFirstLowestWithItsCentre) {
+  HexMesh m = test::hex_grid(3);  // 27 unit hexes
+  const Eigen::Index h = 13;      // the middle one
+  // Its corner 6 pulled through the hex, past corner 0: the hex folds; its neighbours too.
+  m.V.row(m.H(h, 6)) = m.V.row(m.H(h, 0)) - 0.25 * (m.V.row(m.H(h, 6)) - m.V.row(m.H(h, 0)));
+  const Eigen::VectorXd sj = scaled_jacobians(m);
+  const WorstHex w = worst_hex(m, sj);
+  EXPECT_EQ(w.scaled_jacobian, sj.minCoeff());
+  EXPECT_LE(w.scaled_jacobian, 0);
+  for (Eigen::Index i = 0; i < w.index; ++i) EXPECT_GT(sj[i], w.scaled_jacobian) << i;
+  Eigen::Vector3d expected = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 8; ++k) expected += m.V.row(m.H(w.index, k)).transpose() / 8;
+  EXPECT_LT((w.centre - expected).norm(), 1e-15);
+  // Ties go to the first: a grid of equal hexes names hex 0.
+  const HexMesh g = test::hex_grid(2);
+  EXPECT_EQ(worst_hex(g, scaled_jacobians(g)).index, 0);
+  EXPECT_EQ(worst_hex(HexMesh{}, Eigen::VectorXd()).index, -1);
+  EXPECT_THROW(worst_hex(g, Eigen::VectorXd::Ones(3)), InvalidInput);
 }
 
 }  // namespace
