@@ -50,6 +50,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   auto* sub = app.add_subcommand("hex", "the whole pipeline: polycube map, tetrahedralization, volumetric map, hex mesh");
   struct Args {
     std::string path, out, keep, report, quads, seed_grids;
+    double seed_dilation = PolycubeMapOptions{}.seed_dilation;
     int corners = 60, cells = 20000;
     double size = -1;
     double untangle_seconds = UntangleOptions{}.max_seconds;
@@ -73,6 +74,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 "exit 3, writing nothing, when hexes stay inverted (default: write them, with a warning naming the worst)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
+  add_seed_dilation_option(sub, args->seed_dilation);
   sub->add_option("--alpha", args->alpha, "weight of the area term of the surface map's optimization")->capture_default_str();
   sub->add_option("--optimize-rounds", args->optimize_rounds,
                   "rounds of Algorithm 1 on the surface map (0: the initial map; see bench/hex.md)")
@@ -102,6 +104,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
               opt.seed_starts = parse_seed_grids(args->seed_grids);
               opt.simplified_seed_starts.clear();
             }
+            opt.seed_dilation = args->seed_dilation;
             opt.padding = !args->no_padding;
             if (args->cube_targets) opt.target = HexTarget::Cube;
             if (args->no_sliding) opt.sliding.rounds = 0;

@@ -13,6 +13,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   auto* sub = app.add_subcommand("polycube", "the surface stage: polycube domain under a corner budget and the surface map");
   struct Args {
     std::string path, dir, seed_grids;
+    double seed_dilation = PolycubeMapOptions{}.seed_dilation;
     int corners = 60;
     double alpha = 1.0, optimize_seconds = PolycubeMapOptions{}.max_seconds;
     int optimize_rounds = PolycubeMapOptions{}.max_iterations;
@@ -32,6 +33,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   sub->add_flag("--no-optimize", args->no_optimize, "skip the optimization (Algorithm 1)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
+  add_seed_dilation_option(sub, args->seed_dilation);
   sub->footer(
       "Writes DIR/domain.vtp, DIR/surface_map.vtp and DIR/report.json (CONTRACT.md).");
   return {sub, [args, &g] {
@@ -50,6 +52,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
               opt.seed_starts = parse_seed_grids(args->seed_grids);
               opt.simplified_seed_starts.clear();
             }
+            opt.seed_dilation = args->seed_dilation;
             const PolycubeMap m = polycube_map(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             ensure_directory(args->dir);

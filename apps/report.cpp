@@ -95,6 +95,14 @@ void add_seed_grids_option(CLI::App* sub, std::string& value) {
       });
 }
 
+void add_seed_dilation_option(CLI::App* sub, double& value) {
+  sub->add_option("--seed-dilation", value,
+                  "each seed grid is also voxelized dilated by this fraction of a cell (cells within it outside the "
+                  "surface count as inside, so thin parts keep a block); 0: no dilated seeds")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
+}
+
 void write_surface_stage(const std::string& dir, const PolycubeMap& m) {
   const auto& d = m.seed.domain;
   const Field facet{"facet", Eigen::VectorXd::LinSpaced(d.Q.rows(), 0, static_cast<double>(d.Q.rows() - 1)), true};
@@ -110,11 +118,11 @@ nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
   const auto& d = m.seed.domain;
   nlohmann::json candidates = nlohmann::json::array();
   for (const SeedCandidate& c : m.seed_candidates)
-    candidates.push_back({{"voxel_cells", c.cells}, {"corners", c.corners}, {"volume_error", c.volume_error},
+    candidates.push_back({{"voxel_cells", c.cells}, {"dilation", c.dilation}, {"corners", c.corners}, {"volume_error", c.volume_error},
                           {"angle_distortion", c.angle_distortion}, {"area_distortion", c.area_distortion},
                           {"chosen", c.chosen}});
   return {{"corner_budget", corner_budget}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"edges", d.E.rows()},
-          {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"corners_before_simplification", m.seed.corners_before},
+          {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"dilation", m.seed.dilation}, {"corners_before_simplification", m.seed.corners_before},
           {"staircase_moves", m.seed.staircase_moves}, {"planes_removed", m.seed.planes_removed},
           {"volume_error", m.seed.volume_error},
           {"frame", m.seed.frame.R.isIdentity() ? "input axes" : "principal axes"},

@@ -45,6 +45,8 @@ std::optional<int> parse_integer(const std::string& text);
 void add_seed_grids_option(CLI::App* sub, std::string& value);
 /// @throws InvalidInput for anything but "none" or comma-separated integers of at least 2
 std::vector<int> parse_seed_grids(const std::string& text);
+/// --seed-dilation on `sub` (PolycubeMapOptions::seed_dilation), default shown.
+void add_seed_dilation_option(CLI::App* sub, double& value);
 
 /// DIR/domain.vtp and DIR/surface_map.vtp of the surface stage (CONTRACT.md).
 void write_surface_stage(const std::string& dir, const PolycubeMap& m);

@@ -83,6 +83,7 @@ void LevelSet::subtract(LevelSet&& other) { openvdb::tools::csgDifference(*impl_
 void LevelSet::intersect(LevelSet&& other) { openvdb::tools::csgIntersection(*impl_->grid, *other.impl_->grid); }
 
 double LevelSet::voxel_size() const { return impl_->grid->voxelSize()[0]; }
+double LevelSet::band_width() const { return std::abs(impl_->grid->background()); }
 
 Eigen::VectorXd LevelSet::sample(const Eigen::MatrixX3d& points) const {
   Eigen::VectorXd out(points.rows());

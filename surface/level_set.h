@@ -33,6 +33,8 @@ class LevelSet {
   void intersect(LevelSet&& other);
 
   double voxel_size() const;
+  /// Half the narrow band's width in world units: sample() is the signed distance within it.
+  double band_width() const;
   /// Trilinearly interpolated values at world positions (#P x 3): the signed distance within the
   /// narrow band, +-(band width) beyond it.
   Eigen::VectorXd sample(const Eigen::MatrixX3d& points) const;

@@ -75,6 +75,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   auto describe = [&](const Trial& tr) {
     SeedCandidate c;
     c.cells = tr.seed.cells;
+    c.dilation = tr.seed.dilation;
     c.corners = static_cast<int>(tr.seed.domain.V.rows());
     c.volume_error = tr.seed.volume_error;
     c.angle_distortion = tr.distortion.angle;
@@ -120,26 +121,34 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     if (a.over_budget != b.over_budget) return b.over_budget;
     return a.distortion.angle + a.distortion.area < factor * (b.distortion.angle + b.distortion.area);
   };
-  std::vector<Trial> finer;
+  std::vector<Trial> finer, dilated;
   std::vector<SeedCandidate> candidates{describe(*best)};
-  std::vector<int> seen{best->seed.cells};
+  std::vector<std::pair<int, double>> seen{{best->seed.cells, best->seed.dilation}};
   std::vector<int> starts = opt.seed_starts;
   if (best->seed.corners_before > opt.corner_budget)
     starts.insert(starts.end(), opt.simplified_seed_starts.begin(), opt.simplified_seed_starts.end());
+  std::vector<double> dilations{0.0};
+  if (opt.seed_dilation > 0) dilations.push_back(opt.seed_dilation);
   for (int n : starts) {
     if (n <= candidates.front().cells) continue;
-    PolycubeSeedOptions so = seed_opt;
-    so.excluded_cells.clear();
-    so.start_cells = n;
-    try {
-      PolycubeSeed seed = seed_with(so);
-      if (std::find(seen.begin(), seen.end(), seed.cells) != seen.end()) continue;
-      seen.push_back(seed.cells);
-      Trial tr = trial(std::move(seed));
-      candidates.push_back(describe(tr));
-      finer.push_back(std::move(tr));
-    } catch (const MeshingError& e) {
-      out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells simplified: " + e.what());
+    for (double dilation : dilations) {
+      if (dilation > 0 && !(dilation / n < field.distance.band_width())) continue;  // beyond the field's band
+      PolycubeSeedOptions so = seed_opt;
+      so.excluded_cells.clear();
+      so.start_cells = n;
+      so.dilation = dilation;
+      try {
+        PolycubeSeed seed = seed_with(so);
+        const std::pair<int, double> key{seed.cells, seed.dilation};
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+        seen.push_back(key);
+        Trial tr = trial(std::move(seed));
+        candidates.push_back(describe(tr));
+        (dilation > 0 ? dilated : finer).push_back(std::move(tr));
+      } catch (const MeshingError& e) {
+        out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells" + (dilation > 0 ? " dilated" : "") +
+                                     " simplified: " + e.what());
+      }
     }
   }
   // A seed whose angle distortion is far above the least of all is not taken whatever its area
@@ -156,7 +165,27 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   // The first seed gives way only to a finer one 2% better: differences below that are noise (a
   // sphere's cubes from 3 and 12 cells: 2.029 and 2.033, the first one's hexes better).
   if (finest && (!admissible(*best) || better(*finest, *best, 0.98))) best = std::move(finest);
-  for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells;
+  // A dilated voxelization keeps blocks for parts thinner than a cell, which gives seeds that no
+  // grid forms otherwise; but the sum does not rank those against the others by their hexes (at
+  // 10,000 cells, min / mean scaled Jacobian, dilated against the choice): fandisk 1.265 / 1.218
+  // against 1.280 / 4.242 gave 0.081 / 0.936 against 0.019 / 0.876, bunny 1.264 / 1.898 against
+  // 1.353 / 1.907 0.057 / 0.917 against 0.040 / 0.902; but spot 1.299 / 1.584 against 1.253 /
+  // 1.822 gave 0.168 / 0.935 against 0.311 / 0.939, kitten 1.348 / 1.145 against 1.222 / 1.178
+  // 0.073 / 0.898 against 0.129 / 0.925, armadillo 1.956 / 3.099 against 1.962 / 3.577 0.019 /
+  // 0.746 against 0.037 / 0.766. So a dilated seed must be lower on both and clearly on one
+  // (which also makes it admissible).
+  std::optional<Trial> challenger;
+  for (Trial& t : dilated) {
+    const Distortion& d = t.distortion;
+    const Distortion& c = best->distortion;
+    const bool dominates = d.angle <= c.angle && d.area <= c.area &&
+                           (d.angle <= opt.dilated_angle_ratio * c.angle || d.area <= opt.dilated_area_ratio * c.area);
+    if ((!t.over_budget || best->over_budget) && dominates && (!challenger || better(t, *challenger, 1.0)))
+      challenger = std::move(t);
+  }
+  dilated.clear();
+  if (challenger) best = std::move(challenger);
+  for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells && c.dilation == best->seed.dilation;
   out.seed_candidates = std::move(candidates);
   out.seed = std::move(best->seed);
   out.layout = std::move(best->layout);

@@ -30,11 +30,17 @@ struct PolycubeMapOptions {
   int seed_attempts = 4;
   /// Uniform grids (cells along the longest side) also seeded from, finer than the first seed's,
   /// each simplified to the budget (simplify_staircases, then lattice planes); the seed whose first
-  /// map has the lowest angle + area distortion is kept (see seed_angle_spread). Empty: the first
-  /// seed only.
+  /// map has the lowest angle + area distortion is kept (see seed_angle_spread), unless a dilated
+  /// one is clearly better (seed_dilation). Empty: the first seed only.
   std::vector<int> seed_starts = {12, 16};
   /// Tried as well where the first seed had to be simplified (no uniform grid fits the budget).
   std::vector<int> simplified_seed_starts = {20, 24};
+  /// PolycubeSeedOptions::dilation of a second seed from each of those grids (0: none). A dilated
+  /// seed replaces the choice only where its first map's angle and area distortions are both at
+  /// most the choice's and one of them clearly lower: angle at most dilated_angle_ratio times the
+  /// choice's, or area at most dilated_area_ratio times; among those the lowest angle + area wins.
+  double seed_dilation = 0.3;
+  double dilated_angle_ratio = 0.98, dilated_area_ratio = 0.5;
   /// A seed whose first map's angle distortion exceeds this times the least among the seeds is
   /// not kept (unless none other is left); among the others the lowest angle + area wins.
   double seed_angle_spread = 1.5;
@@ -46,6 +52,7 @@ struct PolycubeMapOptions {
 /// A seed of polycube_map() with its first map's distortion.
 struct SeedCandidate {
   int cells = 0;  ///< the uniform grid it started from
+  double dilation = 0;  ///< PolycubeSeedOptions::dilation of its voxelization
   int corners = 0;
   double volume_error = 0;
   double angle_distortion = 0, area_distortion = 0;

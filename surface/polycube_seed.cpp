@@ -195,8 +195,8 @@ long long mismatch(const VoxelSet& fine, const VoxelSet& coarse) {
 
 // The repaired voxel set at n cells along the longest side, if it has the genus as one 2-manifold.
 std::optional<VoxelSet> topological_voxels(const LevelSet& distance, const Eigen::AlignedBox3d& box, int n, int genus,
-                                           bool untwist) {
-  VoxelSet v = voxelize(distance, box, 1.0 / n);
+                                           bool untwist, double dilation) {
+  VoxelSet v = voxelize(distance, box, 1.0 / n, dilation);
   repair_topology(v, untwist);
   if (v.count() == 0 || quad_genus(voxel_boundary(v).Q) != genus) return std::nullopt;
   return v;
@@ -220,6 +220,7 @@ PolycubeSeed seed_polycube(const TriMesh& surface, int genus, const PolycubeSeed
 PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeedOptions& opt) {
   PolycubeSeed seed;
   seed.frame = field.frame;
+  seed.dilation = opt.dilation;
   const LevelSet& distance = field.distance;
   const Eigen::AlignedBox3d& box = field.box;
 
@@ -229,7 +230,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
   int fitting_n = 0, coarsest_n = 0, over = 0;
   if (opt.start_cells > 0) {
     for (int n = std::max(opt.start_cells, 2); n <= opt.max_cells && !fitting; ++n) {
-      fitting = topological_voxels(distance, box, n, genus, opt.untwist);
+      fitting = topological_voxels(distance, box, n, genus, opt.untwist, opt.dilation);
       fitting_n = n;
     }
     if (!fitting)
@@ -239,7 +240,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
   } else {
     for (int n = 2; n <= opt.max_cells && over < 3; ++n) {
       if (std::find(opt.excluded_cells.begin(), opt.excluded_cells.end(), n) != opt.excluded_cells.end()) continue;
-      auto v = topological_voxels(distance, box, n, genus, opt.untwist);
+      auto v = topological_voxels(distance, box, n, genus, opt.untwist, opt.dilation);
       if (!v) continue;
       const int corners = static_cast<int>(polycube_domain(*v).V.rows());
       if (!coarsest) {

@@ -56,6 +56,9 @@ struct PolycubeSeedOptions {
   /// No twisted block (is_twisted) in the voxel sets: one cell filled where repair would leave one,
   /// no staircase move that makes one. false: twisted corners are kept (the polycube of before).
   bool untwist = true;
+  /// voxelize()'s dilation for every grid tried, in cells: 0 keeps the cells whose centre is inside,
+  /// 0.3 also those within 0.3 cells outside, so that thin parts (bunny's ears) keep a block.
+  double dilation = 0;
 };
 
 struct PolycubeSeed {
@@ -63,6 +66,7 @@ struct PolycubeSeed {
   VoxelSet voxels;
   PolycubeDomain domain;
   int cells = 0;           ///< the uniform grid it started from, cells along the longest side
+  double dilation = 0;     ///< PolycubeSeedOptions::dilation it was voxelized with
   int corners_before = 0;  ///< corners of that grid's polycube, before simplification
   int staircase_moves = 0;  ///< local moves of simplify_staircases()
   int planes_removed = 0;   ///< lattice planes removed after them, where they could not meet the budget

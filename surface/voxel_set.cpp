@@ -23,8 +23,10 @@ VoxelSet VoxelSet::uniform(const Eigen::Vector3i& n, const Eigen::Vector3d& orig
   return v;
 }
 
-VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, double cell) {
+VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, double cell, double dilation) {
   if (!(cell > 0) || box.isEmpty()) throw InvalidInput("voxelize: cell size must be positive and the box non-empty");
+  if (!(dilation >= 0) || dilation * cell >= distance.band_width())
+    throw InvalidInput("voxelize: the dilation must be non-negative and within the level set's narrow band");
   const Eigen::Vector3i first = (box.min() / cell).array().floor().cast<int>() - 1;
   const Eigen::Vector3i last = (box.max() / cell).array().ceil().cast<int>();
   const Eigen::Vector3i dims = last - first + Eigen::Vector3i::Ones();
@@ -42,7 +44,7 @@ VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, doub
     for (int j = 0; j < dims.y(); ++j)
       for (int i = 0; i < dims.x(); ++i) {
         const bool border = i == 0 || j == 0 || k == 0 || i == dims.x() - 1 || j == dims.y() - 1 || k == dims.z() - 1;
-        v.set(i, j, k, !border && d[v.index(i, j, k)] < 0);  // the outermost layer stays empty
+        v.set(i, j, k, !border && d[v.index(i, j, k)] < dilation * cell);  // the outermost layer stays empty
       }
   return v;
 }

@@ -43,9 +43,11 @@ struct VoxelSet {
 class LevelSet;
 
 /// Cells whose centre lies inside the solid (negative `distance`), on the lattice of spacing `cell`
-/// through the origin, covering `box` with one empty layer all around.
-/// @throws InvalidInput for cell <= 0 or a grid above 2^27 cells.
-VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, double cell);
+/// through the origin, covering `box` with one empty layer all around. With `dilation` > 0 a cell
+/// counts as inside where its centre is within dilation * cell outside the surface as well, so that
+/// parts thinner than a cell keep cells; the level set's narrow band must reach that far.
+/// @throws InvalidInput for cell <= 0, dilation < 0 or beyond the band, or a grid above 2^27 cells.
+VoxelSet voxelize(const LevelSet& distance, const Eigen::AlignedBox3d& box, double cell, double dilation = 0);
 /// The same for a closed, outward surface, through a level set of a quarter cell.
 VoxelSet voxelize(const TriMesh& surface, double cell);
 

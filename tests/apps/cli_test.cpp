@@ -8,6 +8,7 @@
 #include "io/mesh_io.h"
 #include "io/surface_io.h"
 #include "support/test_support.h"
+#include "surface/polycube_map.h"
 
 namespace polyhex {
 namespace {
@@ -194,14 +195,27 @@ TEST(CliPolycube, SeedGridsChooseTheCandidates) {
   ASSERT_EQ(none.size(), 1u);
   EXPECT_TRUE(none[0]["chosen"].get<bool>());
   const auto first = none[0]["voxel_cells"].get<int>();
+  EXPECT_EQ(none[0]["dilation"].get<double>(), 0.0);
+  // One grid, seeded as it is and dilated (--seed-dilation 0: as it is only).
   const auto one = candidates("--seed-grids " + std::to_string(first + 6), "one");
-  ASSERT_EQ(one.size(), 2u);
+  ASSERT_EQ(one.size(), 3u);
   EXPECT_GE(one[1]["voxel_cells"].get<int>(), first + 6);
-  EXPECT_EQ(one[0]["chosen"].get<bool>() + one[1]["chosen"].get<bool>(), 1);
+  EXPECT_EQ(one[1]["dilation"].get<double>(), 0.0);
+  EXPECT_EQ(one[2]["dilation"].get<double>(), PolycubeMapOptions{}.seed_dilation);
+  int chosen = 0;
+  for (const auto& c : one) chosen += c["chosen"].get<bool>();
+  EXPECT_EQ(chosen, 1);
+  const auto plain = candidates("--seed-grids " + std::to_string(first + 6) + " --seed-dilation 0", "plain");
+  ASSERT_EQ(plain.size(), 2u);
+  EXPECT_EQ(plain[1]["dilation"].get<double>(), 0.0);
   for (const char* bad : {"1", "12,x", "12,", "abc"}) {
     const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/bad --seed-grids " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
+  }
+  for (const char* bad : {"-0.1", "2", "x"}) {
+    const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/bad --seed-dilation " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(dir + "/bad"));
 }

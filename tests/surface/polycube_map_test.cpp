@@ -191,12 +191,21 @@ TEST(PolycubeMap, FinerSeedsCompeteWhereTheBudgetForcesSimplification) {
   double least_angle = m.seed_candidates.front().angle_distortion;
   for (const SeedCandidate& c : m.seed_candidates) least_angle = std::min(least_angle, c.angle_distortion);
   EXPECT_LE(m.initial.angle, PolycubeMapOptions{}.seed_angle_spread * least_angle);
-  for (const SeedCandidate& c : m.seed_candidates) {
-    if (c.angle_distortion <= PolycubeMapOptions{}.seed_angle_spread * least_angle) {
-      EXPECT_GE(c.angle_distortion + c.area_distortion, m.initial.angle + m.initial.area) << c.cells << " cells";
-    }
+  // The first seed (12 cells) is not admissible: the choice is the admissible seed without dilation
+  // of the least angle + area, or a dilated one lower on both.
+  const SeedCandidate* plain = nullptr;
+  for (const SeedCandidate& c : m.seed_candidates)
+    if (c.dilation == 0 && c.angle_distortion <= PolycubeMapOptions{}.seed_angle_spread * least_angle &&
+        (!plain || c.angle_distortion + c.area_distortion < plain->angle_distortion + plain->area_distortion))
+      plain = &c;
+  ASSERT_NE(plain, nullptr);
+  if (m.seed.dilation == 0) {
+    EXPECT_EQ(m.seed.cells, plain->cells);
+  } else {
+    EXPECT_LE(m.initial.angle, plain->angle_distortion);
+    EXPECT_LE(m.initial.area, plain->area_distortion);
   }
-  EXPECT_GT(m.seed.cells, m.seed_candidates.front().cells);  // measured: 20 cells, not 12
+  EXPECT_GT(m.seed.cells, m.seed_candidates.front().cells);  // measured: 24 cells dilated, not 12
   EXPECT_EQ(m.seed.domain.genus, 1);
 }
 
@@ -224,7 +233,29 @@ TEST(PolycubeMap, FandiskKeepsItsSeedUnderRoundOff) {
     std::cout << "\n";
     EXPECT_LE(m.initial.angle, PolycubeMapOptions{}.seed_angle_spread * least) << "draw " << draw;
     EXPECT_EQ(m.seed.cells, unmoved.seed.cells) << "draw " << draw;
+    EXPECT_EQ(m.seed.dilation, unmoved.seed.dilation) << "draw " << draw;
   }
+}
+
+// A dilated seed gives fandisk's thin fin a block: its 16-cell dilated seed (angle / area 1.265 /
+// 1.218) replaces the 5-cell one (1.280 / 4.242), which no grid without dilation beats, and its
+// hexes at 10,000 cells went 0.019 / 0.876 -> 0.081 / 0.936 (min / mean scaled Jacobian),
+// Hausdorff 5.05% -> 2.87% of the diagonal. Without dilated seeds the 5-cell one stays.
+TEST(PolycubeMap, ADilatedSeedReplacesFandisksOnlyWhereLowerOnBothDistortions) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("fandisk.obj"));
+  const PolycubeMap m = polycube_map(s, 0, initial_map(60));
+  expect_valid_map("fandisk at 60", s, m);
+  EXPECT_GT(m.seed.dilation, 0);
+  PolycubeMapOptions plain_opt = initial_map(60);
+  plain_opt.seed_dilation = 0;
+  const PolycubeMap plain = polycube_map(s, 0, plain_opt);
+  EXPECT_EQ(plain.seed.dilation, 0);
+  for (const SeedCandidate& c : plain.seed_candidates) EXPECT_EQ(c.dilation, 0);
+  EXPECT_LE(m.initial.angle, plain.initial.angle);
+  EXPECT_LE(m.initial.area, plain.initial.area);
+  EXPECT_TRUE(m.initial.angle <= PolycubeMapOptions{}.dilated_angle_ratio * plain.initial.angle ||
+              m.initial.area <= PolycubeMapOptions{}.dilated_area_ratio * plain.initial.area);
 }
 
 // Holdouts: the boundaries of the livesu2015 hex meshes, which the seeds were not tuned on. The

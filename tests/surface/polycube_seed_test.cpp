@@ -9,6 +9,7 @@
 #include "examples/example_solids.h"
 #include "io/surface_io.h"
 #include "support/test_support.h"
+#include "surface/level_set.h"
 #include "surface/voxel_set.h"
 
 namespace polyhex {
@@ -79,6 +80,29 @@ TEST(PolycubeSeed, AnExcludedGridIsNotSeededFrom) {
   EXPECT_NE(second.cells, first.cells);
   EXPECT_EQ(second.domain.genus, 1);
   EXPECT_LE(second.domain.V.rows(), 60);
+}
+
+// A slab thinner than a cell, between two rows of cell centres, has no cell whose centre is inside;
+// dilated by 0.3 cells it keeps the row of cells whose centres lie within that distance, and no
+// other. A dilation beyond the level set's narrow band is refused.
+TEST(PolycubeSeed, ADilatedVoxelizationKeepsAPartThinnerThanACell) {
+  const double cell = 0.25;  // centres at z = 0.125 + 0.25 k
+  const Eigen::AlignedBox3d slab(Eigen::Vector3d(-1, -1, 0.1375), Eigen::Vector3d(1, 1, 0.2375));
+  auto distance = [&](const Eigen::Vector3d& p) {  // the box's signed distance
+    const Eigen::Vector3d q = (p - slab.center()).cwiseAbs() - 0.5 * slab.sizes();
+    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+  };
+  const LevelSet field = LevelSet::from_function(distance, slab, 0.05);  // band 0.15
+  EXPECT_EQ(voxelize(field, slab, cell).count(), 0);
+  const VoxelSet dilated = voxelize(field, slab, cell, 0.3);
+  EXPECT_EQ(dilated.count(), 8 * 8);  // the 8 x 8 centres at z = 0.125 (0.0125 below the slab)
+  for (long long c = 0; c < static_cast<long long>(dilated.inside.size()); ++c) {
+    if (!dilated.inside[c]) continue;
+    const Eigen::Vector3i ijk = dilated.cell(c);
+    EXPECT_NEAR(0.5 * (dilated.planes[2][ijk.z()] + dilated.planes[2][ijk.z() + 1]), 0.125, 1e-12);
+  }
+  EXPECT_THROW(voxelize(field, slab, cell, 1.0), InvalidInput);
+  EXPECT_THROW(voxelize(field, slab, cell, -0.1), InvalidInput);
 }
 
 // Either a polycube of the genus within the budget, or MeshingError naming a larger corner count.
