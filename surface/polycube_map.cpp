@@ -127,30 +127,28 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   std::vector<int> starts = opt.seed_starts;
   if (best->seed.corners_before > opt.corner_budget)
     starts.insert(starts.end(), opt.simplified_seed_starts.begin(), opt.simplified_seed_starts.end());
-  std::vector<double> dilations{0.0};
-  if (opt.seed_dilation > 0) dilations.push_back(opt.seed_dilation);
-  for (int n : starts) {
-    if (n <= candidates.front().cells) continue;
-    for (double dilation : dilations) {
-      if (dilation > 0 && !(dilation / n < field.distance.band_width())) continue;  // beyond the field's band
-      PolycubeSeedOptions so = seed_opt;
-      so.excluded_cells.clear();
-      so.start_cells = n;
-      so.dilation = dilation;
-      try {
-        PolycubeSeed seed = seed_with(so);
-        const std::pair<int, double> key{seed.cells, seed.dilation};
-        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
-        seen.push_back(key);
-        Trial tr = trial(std::move(seed));
-        candidates.push_back(describe(tr));
-        (dilation > 0 ? dilated : finer).push_back(std::move(tr));
-      } catch (const MeshingError& e) {
-        out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells" + (dilation > 0 ? " dilated" : "") +
-                                     " simplified: " + e.what());
-      }
+  // The seed from grid n (simplified to the budget), traced and mapped into `into` unless seen.
+  auto seed_from = [&](int n, double dilation, std::vector<Trial>& into) {
+    PolycubeSeedOptions so = seed_opt;
+    so.excluded_cells.clear();
+    so.start_cells = n;
+    so.dilation = dilation;
+    try {
+      PolycubeSeed seed = seed_with(so);
+      const std::pair<int, double> key{seed.cells, seed.dilation};
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) return;
+      seen.push_back(key);
+      Trial tr = trial(std::move(seed));
+      candidates.push_back(describe(tr));
+      into.push_back(std::move(tr));
+    } catch (const MeshingError& e) {
+      out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells" + (dilation > 0 ? " dilated" : "") +
+                                   " simplified: " + e.what());
     }
-  }
+  };
+  const int first_cells = candidates.front().cells;
+  for (int n : starts)
+    if (n > first_cells) seed_from(n, 0.0, finer);
   // A seed whose angle distortion is far above the least of all is not taken whatever its area
   // distortion: fandisk with every vertex moved by up to 1e-9 of its diagonal traced a 16-cell
   // seed (angle / area 2.93 / 1.47, volume error 0.47) that won on the sum against the 5-cell one
@@ -166,25 +164,30 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   // sphere's cubes from 3 and 12 cells: 2.029 and 2.033, the first one's hexes better).
   if (finest && (!admissible(*best) || better(*finest, *best, 0.98))) best = std::move(finest);
   // A dilated voxelization keeps blocks for parts thinner than a cell, which gives seeds that no
-  // grid forms otherwise; but the sum does not rank those against the others by their hexes (at
-  // 10,000 cells, min / mean scaled Jacobian, dilated against the choice): fandisk 1.265 / 1.218
-  // against 1.280 / 4.242 gave 0.081 / 0.936 against 0.019 / 0.876, bunny 1.264 / 1.898 against
-  // 1.353 / 1.907 0.057 / 0.917 against 0.040 / 0.902; but spot 1.299 / 1.584 against 1.253 /
-  // 1.822 gave 0.168 / 0.935 against 0.311 / 0.939, kitten 1.348 / 1.145 against 1.222 / 1.178
-  // 0.073 / 0.898 against 0.129 / 0.925, armadillo 1.956 / 3.099 against 1.962 / 3.577 0.019 /
-  // 0.746 against 0.037 / 0.766. So a dilated seed must be lower on both and clearly on one
-  // (which also makes it admissible).
-  std::optional<Trial> challenger;
-  for (Trial& t : dilated) {
-    const Distortion& d = t.distortion;
-    const Distortion& c = best->distortion;
-    const bool dominates = d.angle <= c.angle && d.area <= c.area &&
-                           (d.angle <= opt.dilated_angle_ratio * c.angle || d.area <= opt.dilated_area_ratio * c.area);
-    if ((!t.over_budget || best->over_budget) && dominates && (!challenger || better(t, *challenger, 1.0)))
-      challenger = std::move(t);
+  // grid forms otherwise (fandisk's fin). It replaces the choice only where its area distortion is
+  // at most dilated_area_ratio times the choice's, its angle distortion not higher: the lower
+  // distortions alone do not give better hexes (dilated seed against the choice, angle / area ->
+  // min / mean scaled Jacobian, at 10,000 cells unless said): fandisk 1.265 / 1.218 against 1.280
+  // / 4.242 -> 0.081 / 0.936 against 0.019 / 0.876, but Livesu's cap at 4,844 hexes 1.509 / 1.508
+  // against 1.669 / 1.682 -> -0.629 / 0.557 (7 inverted) against -0.047 / 0.710 (1), bust at
+  // 6,219 1.284 / 1.186 against 1.375 / 1.203 -> 0.096 / 0.909 against 0.210 / 0.920, armadillo
+  // 1.956 / 3.099 against 1.962 / 3.577 -> 0.019 / 0.746 against 0.037 / 0.766 (bunny and
+  // rockerarm, 6.6% and 14.5% lower angle distortion, gained 0.015 and 0.017 mean). The area
+  // distortion is at least 1, so below 1 / dilated_area_ratio no dilated seed is tried.
+  if (opt.seed_dilation > 0 && opt.dilated_area_ratio * best->distortion.area >= 1) {
+    for (int n : starts)
+      if (n > first_cells && opt.seed_dilation / n < field.distance.band_width())  // within the field's band
+        seed_from(n, opt.seed_dilation, dilated);
+    std::optional<Trial> challenger;
+    for (Trial& t : dilated) {
+      const Distortion &d = t.distortion, &c = best->distortion;
+      if ((!t.over_budget || best->over_budget) && d.angle <= c.angle && d.area <= opt.dilated_area_ratio * c.area &&
+          (!challenger || better(t, *challenger, 1.0)))
+        challenger = std::move(t);
+    }
+    dilated.clear();
+    if (challenger) best = std::move(challenger);
   }
-  dilated.clear();
-  if (challenger) best = std::move(challenger);
   for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells && c.dilation == best->seed.dilation;
   out.seed_candidates = std::move(candidates);
   out.seed = std::move(best->seed);

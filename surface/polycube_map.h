@@ -35,12 +35,12 @@ struct PolycubeMapOptions {
   std::vector<int> seed_starts = {12, 16};
   /// Tried as well where the first seed had to be simplified (no uniform grid fits the budget).
   std::vector<int> simplified_seed_starts = {20, 24};
-  /// PolycubeSeedOptions::dilation of a second seed from each of those grids (0: none). A dilated
-  /// seed replaces the choice only where its first map's angle and area distortions are both at
-  /// most the choice's and one of them clearly lower: angle at most dilated_angle_ratio times the
-  /// choice's, or area at most dilated_area_ratio times; among those the lowest angle + area wins.
+  /// PolycubeSeedOptions::dilation of a second seed from each of those grids (0: none), tried
+  /// where the choice's area distortion is at least 1 / dilated_area_ratio. A dilated seed
+  /// replaces the choice only where its first map's angle distortion is at most the choice's and
+  /// its area distortion at most dilated_area_ratio times; among those the lowest angle + area wins.
   double seed_dilation = 0.3;
-  double dilated_angle_ratio = 0.98, dilated_area_ratio = 0.5;
+  double dilated_area_ratio = 0.5;
   /// A seed whose first map's angle distortion exceeds this times the least among the seeds is
   /// not kept (unless none other is left); among the others the lowest angle + area wins.
   double seed_angle_spread = 1.5;

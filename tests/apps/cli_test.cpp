@@ -196,18 +196,17 @@ TEST(CliPolycube, SeedGridsChooseTheCandidates) {
   EXPECT_TRUE(none[0]["chosen"].get<bool>());
   const auto first = none[0]["voxel_cells"].get<int>();
   EXPECT_EQ(none[0]["dilation"].get<double>(), 0.0);
-  // One grid, seeded as it is and dilated (--seed-dilation 0: as it is only).
-  const auto one = candidates("--seed-grids " + std::to_string(first + 6), "one");
-  ASSERT_EQ(one.size(), 3u);
-  EXPECT_GE(one[1]["voxel_cells"].get<int>(), first + 6);
-  EXPECT_EQ(one[1]["dilation"].get<double>(), 0.0);
-  EXPECT_EQ(one[2]["dilation"].get<double>(), PolycubeMapOptions{}.seed_dilation);
-  int chosen = 0;
-  for (const auto& c : one) chosen += c["chosen"].get<bool>();
-  EXPECT_EQ(chosen, 1);
+  // One grid; --seed-dilation 0 seeds it as it is only, the default dilated too where the
+  // choice's area distortion is at least 1 / dilated_area_ratio (not the torus's: 2 candidates).
   const auto plain = candidates("--seed-grids " + std::to_string(first + 6) + " --seed-dilation 0", "plain");
   ASSERT_EQ(plain.size(), 2u);
+  EXPECT_GE(plain[1]["voxel_cells"].get<int>(), first + 6);
   EXPECT_EQ(plain[1]["dilation"].get<double>(), 0.0);
+  EXPECT_EQ(plain[0]["chosen"].get<bool>() + plain[1]["chosen"].get<bool>(), 1);
+  const auto one = candidates("--seed-grids " + std::to_string(first + 6), "one");
+  ASSERT_EQ(one.size(), 2u);
+  for (int c : {0, 1}) EXPECT_LT(one[c]["area_distortion"].get<double>(), 1 / PolycubeMapOptions{}.dilated_area_ratio);
+  EXPECT_EQ(one[1]["voxel_cells"], plain[1]["voxel_cells"]);
   for (const char* bad : {"1", "12,x", "12,", "abc"}) {
     const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/bad --seed-grids " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;

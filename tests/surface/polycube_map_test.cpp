@@ -205,7 +205,7 @@ TEST(PolycubeMap, FinerSeedsCompeteWhereTheBudgetForcesSimplification) {
     EXPECT_LE(m.initial.angle, plain->angle_distortion);
     EXPECT_LE(m.initial.area, plain->area_distortion);
   }
-  EXPECT_GT(m.seed.cells, m.seed_candidates.front().cells);  // measured: 24 cells dilated, not 12
+  EXPECT_GT(m.seed.cells, m.seed_candidates.front().cells);  // measured: 20 cells, not 12
   EXPECT_EQ(m.seed.domain.genus, 1);
 }
 
@@ -241,7 +241,7 @@ TEST(PolycubeMap, FandiskKeepsItsSeedUnderRoundOff) {
 // 1.218) replaces the 5-cell one (1.280 / 4.242), which no grid without dilation beats, and its
 // hexes at 10,000 cells went 0.019 / 0.876 -> 0.081 / 0.936 (min / mean scaled Jacobian),
 // Hausdorff 5.05% -> 2.87% of the diagonal. Without dilated seeds the 5-cell one stays.
-TEST(PolycubeMap, ADilatedSeedReplacesFandisksOnlyWhereLowerOnBothDistortions) {
+TEST(PolycubeMap, ADilatedSeedReplacesFandisksWhereItHalvesTheAreaDistortion) {
   POLYHEX_REQUIRE_SHARED();
   const TriMesh s = read_surface(test::shared_mesh("fandisk.obj"));
   const PolycubeMap m = polycube_map(s, 0, initial_map(60));
@@ -253,9 +253,7 @@ TEST(PolycubeMap, ADilatedSeedReplacesFandisksOnlyWhereLowerOnBothDistortions) {
   EXPECT_EQ(plain.seed.dilation, 0);
   for (const SeedCandidate& c : plain.seed_candidates) EXPECT_EQ(c.dilation, 0);
   EXPECT_LE(m.initial.angle, plain.initial.angle);
-  EXPECT_LE(m.initial.area, plain.initial.area);
-  EXPECT_TRUE(m.initial.angle <= PolycubeMapOptions{}.dilated_angle_ratio * plain.initial.angle ||
-              m.initial.area <= PolycubeMapOptions{}.dilated_area_ratio * plain.initial.area);
+  EXPECT_LE(m.initial.area, PolycubeMapOptions{}.dilated_area_ratio * plain.initial.area);
 }
 
 // Holdouts: the boundaries of the livesu2015 hex meshes, which the seeds were not tuned on. The
