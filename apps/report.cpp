@@ -97,10 +97,11 @@ void add_seed_grids_option(CLI::App* sub, std::string& value) {
 
 void add_seed_dilation_option(CLI::App* sub, double& value) {
   sub->add_option("--seed-dilation", value,
-                  "each seed grid is also voxelized dilated by this fraction of a cell (cells within it outside the "
-                  "surface count as inside, so thin parts keep a block); 0: no dilated seeds")
+                  "where the chosen seed's area distortion is 2 or more, each seed grid is also voxelized dilated by "
+                  "this fraction of a cell (cells within it outside the surface count as inside, so thin parts keep a "
+                  "block); 0: no dilated seeds")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.5));
+      ->check(CLI::Range(0.0, 0.35));
 }
 
 void write_surface_stage(const std::string& dir, const PolycubeMap& m) {

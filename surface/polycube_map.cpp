@@ -175,9 +175,14 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   // rockerarm, 6.6% and 14.5% lower angle distortion, gained 0.015 and 0.017 mean). The area
   // distortion is at least 1, so below 1 / dilated_area_ratio no dilated seed is tried.
   if (opt.seed_dilation > 0 && opt.dilated_area_ratio * best->distortion.area >= 1) {
-    for (int n : starts)
-      if (n > first_cells && opt.seed_dilation / n < field.distance.band_width())  // within the field's band
+    for (int n : starts) {
+      if (n <= first_cells) continue;
+      if (opt.seed_dilation / n < field.distance.band_width())
         seed_from(n, opt.seed_dilation, dilated);
+      else
+        out.rejected_seeds.push_back("grid of " + std::to_string(n) + " cells dilated: " +
+                                     "the dilation reaches beyond the distance field's narrow band");
+    }
     std::optional<Trial> challenger;
     for (Trial& t : dilated) {
       const Distortion &d = t.distortion, &c = best->distortion;

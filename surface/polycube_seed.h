@@ -57,7 +57,7 @@ struct PolycubeSeedOptions {
   /// no staircase move that makes one. false: twisted corners are kept (the polycube of before).
   bool untwist = true;
   /// voxelize()'s dilation for every grid tried, in cells: 0 keeps the cells whose centre is inside,
-  /// 0.3 also those within 0.3 cells outside, so that thin parts (bunny's ears) keep a block.
+  /// 0.3 also those within 0.3 cells outside, so that thin parts (fandisk's fin) keep a block.
   double dilation = 0;
 };
 

@@ -256,6 +256,26 @@ TEST(PolycubeMap, ADilatedSeedReplacesFandisksWhereItHalvesTheAreaDistortion) {
   EXPECT_LE(m.initial.area, PolycubeMapOptions{}.dilated_area_ratio * plain.initial.area);
 }
 
+// A grid too coarse for the distance field's narrow band is not dilated, and the report says so:
+// armadillo (choice's area distortion 3.58, so dilated seeds are tried) from grids 8 and 12.
+TEST(PolycubeMap, AGridTooCoarseForTheBandIsNotDilated) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("armadillo.obj"));
+  PolycubeMapOptions opt = initial_map(60);
+  opt.seed_starts = {8, 12};
+  opt.simplified_seed_starts.clear();
+  const PolycubeMap m = polycube_map(s, 0, opt);
+  expect_valid_map("armadillo at 60", s, m);
+  int dilated = 0;
+  for (const SeedCandidate& c : m.seed_candidates) {
+    EXPECT_FALSE(c.cells == 8 && c.dilation > 0) << "a dilated 8-cell seed";
+    dilated += c.dilation > 0;
+  }
+  EXPECT_GE(dilated, 1);  // measured: the 12-cell one
+  ASSERT_EQ(m.rejected_seeds.size(), 1u);
+  EXPECT_NE(m.rejected_seeds[0].find("grid of 8 cells dilated"), std::string::npos) << m.rejected_seeds[0];
+}
+
 // Holdouts: the boundaries of the livesu2015 hex meshes, which the seeds were not tuned on. The
 // dragon (genus 1) failed in the layout at 50, 60 and 80 corners before the paths were checked
 // against the domain's cuts.
