@@ -28,9 +28,15 @@ SurfaceFidelity surface_fidelity(const HexMesh& hex, const TriMesh& surface, dou
     if (used[static_cast<size_t>(v)]) V.row(remap[static_cast<size_t>(v)]) = hex.V.row(v);
   const Eigen::MatrixX4i Q = B.unaryExpr([&](int v) { return remap[static_cast<size_t>(v)]; });
   const TriMesh boundary = quad_triangles(V, Q);
+  // Each quad split along its other diagonal too: where a quad is not planar the two splits are
+  // different surfaces, and a surface vertex is measured to the farther of them, so that no split
+  // (VTK's, hexcheck.py's) finds it farther than reported.
+  const Eigen::MatrixX4i turned = Q(Eigen::all, std::vector<int>{1, 2, 3, 0});
+  const TriMesh other = quad_triangles(V, turned);
 
   SurfaceFidelity out;
-  out.surface_distance = distances_to_surface(surface.V, boundary);
+  out.surface_distance =
+      distances_to_surface(surface.V, boundary).cwiseMax(distances_to_surface(surface.V, other));
   Eigen::Index far = 0;
   const double to_surface = distances_to_surface(boundary.V, surface).maxCoeff();
   out.hausdorff = std::max(to_surface, out.surface_distance.maxCoeff(&far));

@@ -11,7 +11,11 @@ struct SurfaceFidelity {
   /// from the vertices of each to the triangles of the other (as VTK's
   /// vtkHausdorffDistancePointSetFilter, point to cell)
   double hausdorff = 0;
-  Eigen::VectorXd surface_distance;  ///< #surface.V: each surface vertex's distance to the hex boundary
+  /// #surface.V: each surface vertex's distance to the hex boundary, the larger of those to its
+  /// quads split along one diagonal and along the other. They differ where quads are not planar
+  /// (bunny's ear tip under a dilated seed: 5.72% and 6.41% of the diagonal; VTK's split gave the
+  /// second).
+  Eigen::VectorXd surface_distance;
   /// Share of the surface area farther than the tolerance from the hex boundary: each vertex
   /// carries a third of the area of its triangles. Thin parts that the polycube does not resolve
   /// (legs, ears, horns) get few hexes, whose flat boundary quads cut them off: there it is large.

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
+#include "core/exact_geometry.h"
 #include "hexmesh/hex_extraction.h"
 #include "support/test_support.h"
 
@@ -74,11 +77,31 @@ TEST(SurfaceFidelity, AGuardAgainstUncoveringTheSurface) {
   EXPECT_EQ(distance, covered);
   // Within a tolerance past it, accepted, and the distances are those measured from scratch.
   EXPECT_TRUE(keeps_surface_covered(boundary, grid.V, pulled, {static_cast<int>(corner)}, box, 0.5, distance));
-  HexMesh moved = grid;
-  moved.V = pulled;
-  const Eigen::VectorXd fresh = surface_fidelity(moved, box, 0.01).surface_distance;
+  const Eigen::VectorXd fresh = distances_to_surface(box.V, quad_triangles(pulled, boundary));
   EXPECT_GT(fresh.maxCoeff(), 0.05);
   EXPECT_LT((distance - fresh).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Where boundary quads are not planar their two diagonal splits differ, and a surface vertex is
+// measured to the farther one: the unit box's corner (1, 1, 1) against one hex whose vertex there
+// is lowered to z = 0.6, which bends its top quad (0.348 to one split, 0.371 to the other).
+TEST(SurfaceFidelity, ASurfaceVertexIsMeasuredToTheFartherSplitOfABentQuad) {
+  HexMesh grid = test::hex_grid(1);
+  const TriMesh box = test::box_surface();
+  const Eigen::Index corner = vertex_at(grid, {1, 1, 1});
+  ASSERT_GE(corner, 0);
+  grid.V.row(corner) << 1, 1, 0.6;
+  const Eigen::MatrixX4i boundary = hex_boundary(grid.H);
+  const Eigen::MatrixX4i turned = boundary(Eigen::all, std::vector<int>{1, 2, 3, 0});
+  const Eigen::VectorXd one = distances_to_surface(box.V, quad_triangles(grid.V, boundary));
+  const Eigen::VectorXd other = distances_to_surface(box.V, quad_triangles(grid.V, turned));
+  EXPECT_GT((one - other).cwiseAbs().maxCoeff(), 1e-3);  // the splits differ at the box's corner
+  const SurfaceFidelity f = surface_fidelity(grid, box, 0.01);
+  EXPECT_LT((f.surface_distance - one.cwiseMax(other)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_GE(f.hausdorff, one.cwiseMax(other).maxCoeff());
+  EXPECT_LT((f.farthest - Eigen::Vector3d(1, 1, 1)).norm(), 1e-12);
+  EXPECT_NEAR(f.surface_distance.maxCoeff(), 0.4 / std::sqrt(1.16), 1e-12);  // to the plane 0.4 y + z = 1
+  EXPECT_NEAR(one.cwiseMin(other).maxCoeff(), 0.4 / std::sqrt(1.32), 1e-12);  // to 0.4 x + 0.4 y + z = 1.4
 }
 
 }  // namespace
