@@ -30,7 +30,8 @@ SurfaceFidelity surface_fidelity(const HexMesh& hex, const TriMesh& surface, dou
   const TriMesh boundary = quad_triangles(V, Q);
   // Each quad split along its other diagonal too: where a quad is not planar the two splits are
   // different surfaces, and a surface vertex is measured to the farther of them, so that no split
-  // (VTK's, hexcheck.py's) finds it farther than reported.
+  // (VTK's triangle filter's among them) finds it farther than reported. VTK's point-to-quad
+  // distance (hexcheck.py) approximates bent quads otherwise and can read higher than both.
   const Eigen::MatrixX4i turned = Q(Eigen::all, std::vector<int>{1, 2, 3, 0});
   const TriMesh other = quad_triangles(V, turned);
 
