@@ -121,7 +121,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     if (a.over_budget != b.over_budget) return b.over_budget;
     return a.distortion.angle + a.distortion.area < factor * (b.distortion.angle + b.distortion.area);
   };
-  std::vector<Trial> finer, dilated;
+  std::vector<Trial> finer;
   std::vector<SeedCandidate> candidates{describe(*best)};
   std::vector<std::pair<int, double>> seen{{best->seed.cells, best->seed.dilation}};
   std::vector<int> starts = opt.seed_starts;
@@ -175,6 +175,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   // rockerarm, 6.6% and 14.5% lower angle distortion, gained 0.015 and 0.017 mean). The area
   // distortion is at least 1, so below 1 / dilated_area_ratio no dilated seed is tried.
   if (opt.seed_dilation > 0 && opt.dilated_area_ratio * best->distortion.area >= 1) {
+    std::vector<Trial> dilated;
     for (int n : starts) {
       if (n <= first_cells) continue;
       if (opt.seed_dilation / n < field.distance.band_width())
@@ -190,7 +191,6 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
           (!challenger || better(t, *challenger, 1.0)))
         challenger = std::move(t);
     }
-    dilated.clear();
     if (challenger) best = std::move(challenger);
   }
   for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells && c.dilation == best->seed.dilation;
