@@ -198,7 +198,7 @@ HexUntangling untangle_corners(HexMesh& mesh, const std::vector<char>& fixed, co
         for (int k = 0; k < 3; ++k) R(k, k) = along[static_cast<size_t>(h)][edge_axis(kHexCornerFrames[c][0], kHexCornerFrames[c][k + 1])];
       reference[static_cast<size_t>(8 * h + c)] = R;
     }
-  const Preconditioner precondition = [&](Eigen::VectorXd& g) { solver.solve_interleaved(g); };
+  const Preconditioner precondition = [&](Eigen::VectorXd& g) { solver.precondition_interleaved(g); };
   const UntangleResult r = untangle(tets, reference, mesh.V, fixed, opt, precondition, moves);
   mesh.V = r.image;
   out.inverted_before = r.inverted_before;

@@ -115,7 +115,7 @@ void HarmonicMap::precondition(Eigen::VectorXd& g) const {
   if (g.size() != 3 * m)
     throw InvalidInput("harmonic map: a gradient of " + std::to_string(g.size()) + " values for " +
                        std::to_string(m) + " free vertices");
-  if (solver_) solver_->solve_interleaved(g);
+  if (solver_) solver_->precondition_interleaved(g);
 }
 
 Eigen::MatrixX3d harmonic_map(const TetMesh& mesh, const Eigen::VectorXi& fixed, const Eigen::MatrixX3d& values,

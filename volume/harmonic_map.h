@@ -32,7 +32,8 @@ class CholeskySolver;
 /// interior block K_ff of the P1 stiffness matrix: map() solves for any boundary values, and
 /// precondition() applies K_ff^-1 to a gradient over the free vertices, which makes it the
 /// preconditioner of the untangling of the same mesh (volume/untangle.h) without a second
-/// factorization.
+/// factorization (in single precision from CHOLMOD's supernodal order on:
+/// CholeskySolver::precondition_interleaved()).
 class HarmonicMap {
  public:
   /// Validates, assembles and factorizes (once; nothing when every vertex is fixed).

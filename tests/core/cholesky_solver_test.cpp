@@ -55,6 +55,38 @@ TEST(CholeskySolver, InterleavedSolveMatchesTheColumnSolve) {
   EXPECT_THROW(solver.solve_interleaved(wrong), SolverError);
 }
 
+// The preconditioner's solve: in single precision from the supernodal order on (a residual of
+// float round-off, no second factorization), the exact solve below it.
+TEST(CholeskySolver, PreconditioningSolvesInSinglePrecisionFromTheSupernodalOrder) {
+  for (int k : {20, 150}) {  // 400 and 22,500 unknowns
+    const auto A = grid_laplacian(k);
+    const CholeskySolver solver(A);
+    const long factorized = CholeskySolver::factorization_count();
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+    Eigen::VectorXd g(3 * A.rows()), exact;
+    for (Eigen::Index i = 0; i < A.rows(); ++i) g.segment<3>(3 * i) = B.row(i).transpose();
+    exact = g;
+    solver.solve_interleaved(exact);
+    for (int call = 0; call < 2; ++call) {  // the first call makes the copy, the second uses it
+      Eigen::VectorXd x = g;
+      solver.precondition_interleaved(x);
+      Eigen::MatrixXd X(A.rows(), 3);
+      for (Eigen::Index i = 0; i < A.rows(); ++i) X.row(i) = x.segment<3>(3 * i).transpose();
+      const double residual = (A * X - B).norm() / B.norm();
+      if (k == 20) {
+        EXPECT_TRUE(x == exact) << "below the supernodal order the solve is the exact one";
+      } else {
+        EXPECT_GT(residual, 1e-9) << "single precision";
+        EXPECT_LT(residual, 1e-5);
+        EXPECT_LT((x - exact).cwiseAbs().maxCoeff(), 1e-4 * exact.cwiseAbs().maxCoeff());
+      }
+    }
+    EXPECT_EQ(CholeskySolver::factorization_count(), factorized);
+    Eigen::VectorXd wrong(3 * A.rows() + 3);
+    EXPECT_THROW(solver.precondition_interleaved(wrong), SolverError);
+  }
+}
+
 TEST(CholeskySolver, BlasRunsOnOneThreadOnceAFactorizationRan) {
   // A supernodal factorization (order >= 20,000) of which the bits would otherwise depend on the
   // machine's core count.
