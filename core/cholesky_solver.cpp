@@ -42,8 +42,9 @@ struct Supernodal : Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> {
 // The supernodal factor in single precision, for the preconditioner solves of mesh optimizers
 // (precondition_interleaved()): half the bytes of L to stream per solve, which is what such a
 // solve is bound by (a 32^3 grid Laplacian, 3 right-hand sides, runs interleaved on a shared
-// 2-core machine: 14.4-19.3 ms in double through CHOLMOD, 8.6-12.9 ms here). Per supernode: its first column, its rows, its values column after column (rows x
-// columns, the triangular diagonal block first).
+// 2-core machine: 14.4-19.3 ms in double through CHOLMOD, 8.6-12.9 ms here). Per supernode: its
+// first column, its rows, its values column after column (rows x columns, the triangular diagonal
+// block first).
 struct SinglePrecisionFactor {
   std::vector<int> first_column, row_start, rows, perm;
   std::vector<std::size_t> value_start;
@@ -158,15 +159,12 @@ void CholeskySolver::solve_interleaved(Eigen::VectorXd& g) const {
 }
 
 void CholeskySolver::precondition_interleaved(Eigen::VectorXd& g) const {
-  if (!impl_->use_supernodal()) {
+  const cholmod_factor* L = impl_->use_supernodal() ? impl_->supernodal.factor() : nullptr;
+  // Below the supernodal order, or a factor not in the layout that SinglePrecisionFactor reads:
+  // the exact solve (which checks the size).
+  if (!L || !L->is_super || L->itype != CHOLMOD_INT || L->xtype != CHOLMOD_REAL || L->dtype != CHOLMOD_DOUBLE ||
+      g.size() != 3 * size()) {
     solve_interleaved(g);
-    return;
-  }
-  if (g.size() != 3 * size())
-    throw SolverError("Cholesky: " + std::to_string(g.size()) + " interleaved values for order " + std::to_string(size()));
-  const cholmod_factor* L = impl_->supernodal.factor();
-  if (!L || !L->is_super || L->itype != CHOLMOD_INT || L->xtype != CHOLMOD_REAL || L->dtype != CHOLMOD_DOUBLE) {
-    solve_interleaved(g);  // not the layout that SinglePrecisionFactor reads
     return;
   }
   std::call_once(impl_->single_made, [&] { impl_->single = std::make_unique<SinglePrecisionFactor>(*L); });
