@@ -187,7 +187,11 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"smoothing_moves", r.smoothing_moves},
                   {"released_surface_vertices", r.released_vertices},
                   {"sliding", {{"rounds", opt.sliding.rounds}, {"reverted_vertices", r.sliding.reverted}, {"undone", r.sliding.undone}}},
-                  {"polish", {{"iterations", opt.polish_iterations}, {"put_back_vertices", r.polish_put_back}}}}},
+                  {"polish", {{"iterations", opt.polish_iterations}, {"put_back_vertices", r.polish_put_back}}},
+                  {"worst_hexes",
+                   {{"below", opt.worst_hexes.below}, {"moves", r.worst_hexes.moves},
+                    {"hexes_below_before", r.worst_hexes.below_before}, {"hexes_below_after", r.worst_hexes.below_after},
+                    {"min_scaled_jacobian_before", r.worst_hexes.min_before}}}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},
@@ -201,6 +205,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"hex_untangling", r.seconds_untangle_hexes},
                   {"hex_sliding", r.seconds_sliding},
                   {"hex_polish", r.seconds_polish},
+                  {"hex_worst_hexes", r.seconds_worst_hexes},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             report["volume_map"]["inverted_after_quantization"] = r.inverted_after_quantization;

@@ -508,6 +508,84 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
   return out;
 }
 
+WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt) {
+  check_roles("raise_worst_hexes", roles, mesh);
+  WorstHexRaise out;
+  Eigen::VectorXd sj = scaled_jacobians(mesh);
+  if (sj.size() == 0) return out;
+  out.min_before = sj.minCoeff();
+  out.below_before = static_cast<int>((sj.array() < opt.below).count());
+  const auto hexes = vertex_hexes(mesh);
+  std::vector<std::vector<int>> neighbours(mesh.V.rows());
+  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
+    for (const auto& e : kHexEdges) {
+      neighbours[mesh.H(h, e[0])].push_back(mesh.H(h, e[1]));
+      neighbours[mesh.H(h, e[1])].push_back(mesh.H(h, e[0]));
+    }
+  std::vector<Eigen::RowVector3d> directions;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {1.0, -1.0}) {
+      Eigen::RowVector3d d = Eigen::RowVector3d::Zero();
+      d[axis] = sign;
+      directions.push_back(d);
+    }
+  for (int corner = 0; corner < 8; ++corner)
+    directions.push_back(Eigen::RowVector3d(corner & 1 ? -1 : 1, corner & 2 ? -1 : 1, corner & 4 ? -1 : 1) / std::sqrt(3.0));
+  std::vector<double> trial;
+  for (int sweep = 0; sweep < opt.sweeps; ++sweep) {
+    // The free vertices of the hexes below opt.below, the vertex of the worst hex first.
+    std::vector<std::pair<double, int>> queue;
+    std::vector<char> queued(mesh.V.rows(), 0);
+    for (Eigen::Index h = 0; h < sj.size(); ++h)
+      if (sj[h] < opt.below)
+        for (int k = 0; k < 8; ++k) {
+          const int v = mesh.H(h, k);
+          if (roles[v] == VertexRole::Free && !queued[v]) queued[v] = 1, queue.emplace_back(sj[h], v);
+        }
+    std::sort(queue.begin(), queue.end());
+    int moved = 0;
+    for (const auto& entry : queue) {
+      const int v = entry.second;
+      const std::vector<int>& star = hexes[v];
+      double worst = 1;
+      for (int h : star) worst = std::min(worst, sj[h]);
+      if (worst >= opt.below) continue;  // raised by a neighbour's move in this sweep
+      const Eigen::RowVector3d start = mesh.V.row(v);
+      double spacing = 0;
+      for (int w : neighbours[v]) spacing += (mesh.V.row(w) - start).norm();
+      spacing /= static_cast<double>(std::max<size_t>(neighbours[v].size(), 1));
+      double best = worst, sum = 0;
+      for (int h : star) sum += sj[h];
+      Eigen::RowVector3d best_position = start;
+      trial.resize(star.size());
+      for (double step = 0.25; step >= 1.0 / 32 && best == worst; step *= 0.5)
+        for (const auto& d : directions) {
+          mesh.V.row(v) = start + step * spacing * d;
+          double q = 1, trial_sum = 0;
+          bool allowed = true;
+          for (size_t i = 0; i < star.size() && allowed; ++i) {
+            trial[i] = hex_sj(mesh, star[i]);
+            q = std::min(q, trial[i]);
+            trial_sum += trial[i];
+            allowed = trial[i] >= std::min(sj[star[i]], opt.below);
+          }
+          if (trial_sum < sum) allowed = false;  // the mean never falls
+          if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);
+        }
+      mesh.V.row(v) = best_position;
+      if (best > worst) {
+        ++moved;
+        for (int h : star) sj[h] = hex_sj(mesh, h);
+      }
+    }
+    out.moves += moved;
+    if (moved == 0) break;
+  }
+  out.min_after = sj.minCoeff();
+  out.below_after = static_cast<int>((sj.array() < opt.below).count());
+  return out;
+}
+
 int smooth(HexMesh& mesh, const std::vector<VertexRole>& roles, const SurfaceProjector* surface,
            const SmoothingOptions& opt) {
   const auto hexes = vertex_hexes(mesh);

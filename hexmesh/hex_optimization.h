@@ -168,6 +168,28 @@ struct Release {
 Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, const TriMesh& surface,
                          const ReleaseOptions& opt = {});
 
+struct WorstHexOptions {
+  /// The hexes to raise: those below this scaled Jacobian (the least minimum).
+  double below = 0.3;
+  int sweeps = 20;  ///< passes over their free vertices at most (until one moves none)
+};
+
+struct WorstHexRaise {
+  int moves = 0;                       ///< accepted vertex moves
+  int below_before = 0, below_after = 0;  ///< hexes below opt.below
+  double min_before = 1, min_after = 1;   ///< least scaled Jacobian of the mesh
+};
+
+/// Max-min pattern search on the Free vertices of the hexes below opt.below, worst hex first:
+/// each tries steps of a quarter down to a 32nd of its mean edge length along the 6 axis and 8
+/// diagonal directions and takes the one that raises the least scaled Jacobian of its hexes most,
+/// provided that the sum of their scaled Jacobians does not fall and none of them ends lower than
+/// it was unless it stays at or above opt.below. So neither the mesh's minimum nor its mean falls,
+/// no hex crosses below opt.below, and no other vertex moves (the boundary stays where it is).
+/// @param roles  #V
+/// @throws InvalidInput if roles does not have #V entries
+WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt = {});
+
 /// Moves every free vertex towards the centroid of its edge neighbours when that does not lower
 /// the lowest scaled Jacobian of its hexes (so an inverted hex can only get better), in sweeps.
 /// OnSurface vertices whose worst hex is below opt.surface_below move to the surface point

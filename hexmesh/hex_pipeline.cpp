@@ -270,6 +270,11 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       r.polish_put_back = put_back_harmed(r.hexes.hex, roles, origin, before, {floor, 2, polish, target});
       r.seconds_polish = seconds_since(t_polish);
     }
+    if (opt.worst_hexes.sweeps > 0) {
+      const auto t_worst = std::chrono::steady_clock::now();
+      r.worst_hexes = raise_worst_hexes(r.hexes.hex, roles, opt.worst_hexes);
+      r.seconds_worst_hexes = seconds_since(t_worst);
+    }
   };
   const bool fallback = opt.cube_fallback && opt.target == HexTarget::Box;
   const HexPipelineResult unfinished = fallback ? r : HexPipelineResult{};

@@ -95,6 +95,9 @@ struct HexPipelineOptions {
   /// 0.007 / 0.859 -> 0.007 / 0.872; hexes below 0.3 on goathead 333 -> 185, rockerarm 154 -> 99
   /// (a7753f3, before the put-back).
   int polish_iterations = 200;
+  /// Last of all, a max-min pattern search on the free vertices of the hexes still below
+  /// worst_hexes.below (raise_worst_hexes(); sweeps 0: none). It moves no boundary vertex.
+  WorstHexOptions worst_hexes;
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
   double fidelity_tolerance = 0.005;
@@ -126,6 +129,8 @@ struct HexPipelineResult {
   double seconds_sliding = 0;         ///< slide_hexes()
   int polish_put_back = 0;            ///< vertices of hexes the last untangling harmed, put back (put_back_harmed())
   double seconds_polish = 0;
+  WorstHexRaise worst_hexes;          ///< of raise_worst_hexes(), after the polish
+  double seconds_worst_hexes = 0;
   int released_vertices = 0;       ///< surface vertices freed to untangle hexes that stayed inverted
   int smoothing_moves = 0;
   Eigen::VectorXd scaled_jacobian;   ///< per hex

@@ -288,6 +288,10 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(j["hex"]["targets"], cube_hexes == 0 ? "box" : cube_hexes == j["hex"]["cells"] ? "cube" : "mixed");
   EXPECT_EQ(j["hex"]["cube_targets_tried"].get<bool>(), j["hex"]["cube_fallback_runs"].get<int>() > 0);
   EXPECT_GE(j["hex"]["polish"]["put_back_vertices"].get<int>(), 0);
+  // The last max-min pass on the worst hexes' free vertices lowers neither their count nor the minimum.
+  const auto& worst_pass = j["hex"]["worst_hexes"];
+  EXPECT_LE(worst_pass["hexes_below_after"].get<int>(), worst_pass["hexes_below_before"].get<int>());
+  EXPECT_LE(worst_pass["min_scaled_jacobian_before"].get<double>(), j["hex"]["min_scaled_jacobian"].get<double>());
   if (cube_hexes > 0) {
     EXPECT_TRUE(j["hex"]["cube_targets_tried"].get<bool>());
   }

@@ -177,6 +177,43 @@ TEST(PutBackHarmed, OnlyTheHexesMadeWorseGoBack) {
   EXPECT_THROW(put_back_harmed(mesh, boundary_fixed(n), origin, before.head(3), opt), InvalidInput);
 }
 
+// An interior vertex pushed towards a corner of its cell leaves one of its hexes at 0.18, and a
+// vertex of the boundary (Fixed) moved inward leaves a boundary hex at 0.20 whose only free vertex
+// is its inner corner. Both are lifted above 0.3 by the free vertices alone; no hex ends below both
+// what it was and 0.3, neither the least nor the mean scaled Jacobian falls, and no other vertex
+// moves.
+TEST(RaiseWorstHexes, LiftsTheHexesBelowTheBarWithoutLoweringAnyOther) {
+  const int n = 4;
+  HexMesh grid = test::hex_grid(n);
+  const std::vector<VertexRole> roles = boundary_fixed(n);
+  const HexMesh perfect = grid;
+  EXPECT_EQ(raise_worst_hexes(grid, roles).moves, 0);
+  EXPECT_TRUE(grid.V == perfect.V);
+
+  grid.V.row(vertex(n, 2, 2, 2)) += Eigen::RowVector3d(0.3, 0.3, -0.3);
+  grid.V.row(vertex(n, 0, 1, 1)) += Eigen::RowVector3d(0.6, 0.2, 0.1);
+  const HexMesh before = grid;
+  const Eigen::VectorXd sj_before = scaled_jacobians(grid);
+  ASSERT_GT(sj_before.minCoeff(), 0);
+  ASSERT_EQ((sj_before.array() < 0.3).count(), 2);
+  const WorstHexRaise r = raise_worst_hexes(grid, roles);
+  const Eigen::VectorXd sj = scaled_jacobians(grid);
+  EXPECT_GT(r.moves, 0);
+  EXPECT_EQ(r.below_before, (sj_before.array() < 0.3).count());
+  EXPECT_EQ(r.below_after, (sj.array() < 0.3).count());
+  EXPECT_EQ(r.below_after, 0);
+  EXPECT_DOUBLE_EQ(r.min_before, sj_before.minCoeff());
+  EXPECT_DOUBLE_EQ(r.min_after, sj.minCoeff());
+  EXPECT_GT(r.min_after, 0.4);
+  for (Eigen::Index h = 0; h < sj.size(); ++h) EXPECT_GE(sj[h], std::min(sj_before[h], 0.3)) << "hex " << h;
+  EXPECT_GE(sj.mean(), sj_before.mean());
+  for (size_t v = 0; v < roles.size(); ++v) {
+    if (roles[v] == VertexRole::Free) continue;
+    ASSERT_TRUE(grid.V.row(static_cast<Eigen::Index>(v)) == before.V.row(static_cast<Eigen::Index>(v))) << "vertex " << v;
+  }
+  EXPECT_THROW(raise_worst_hexes(grid, std::vector<VertexRole>(3, VertexRole::Free)), InvalidInput);
+}
+
 TEST(UntangleHexes, RejectsRolesOfTheWrongSize) {
   HexMesh grid = test::hex_grid(2);
   EXPECT_THROW(untangle_hexes(grid, std::vector<VertexRole>(3, VertexRole::Free)), InvalidInput);
