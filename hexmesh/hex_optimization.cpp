@@ -567,7 +567,8 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
             trial[i] = hex_sj(mesh, star[i]);
             q = std::min(q, trial[i]);
             trial_sum += trial[i];
-            allowed = trial[i] >= std::min(sj[star[i]], opt.below);
+            // A hex at or above the bar stays there; one below it may fall while the worst rises.
+            allowed = trial[i] >= sj[star[i]] || sj[star[i]] < opt.below || trial[i] >= opt.below;
           }
           if (trial_sum < sum) allowed = false;  // the mean never falls
           if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);

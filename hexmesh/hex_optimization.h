@@ -183,9 +183,10 @@ struct WorstHexRaise {
 /// Max-min pattern search on the Free vertices of the hexes below opt.below, worst hex first:
 /// each tries steps of a quarter down to a 32nd of its mean edge length along the 6 axis and 8
 /// diagonal directions and takes the one that raises the least scaled Jacobian of its hexes most,
-/// provided that the sum of their scaled Jacobians does not fall and none of them ends lower than
-/// it was unless it stays at or above opt.below. So neither the mesh's minimum nor its mean falls,
-/// no hex crosses below opt.below, and no other vertex moves (the boundary stays where it is).
+/// provided that the sum of their scaled Jacobians does not fall and that none of them at or above
+/// opt.below ends below it (those below may fall, but not below the least, which rises). So
+/// neither the mesh's minimum nor its mean falls, no hex crosses below opt.below, and no other
+/// vertex moves (the boundary stays where it is).
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
 WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt = {});

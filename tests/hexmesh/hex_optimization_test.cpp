@@ -179,9 +179,8 @@ TEST(PutBackHarmed, OnlyTheHexesMadeWorseGoBack) {
 
 // An interior vertex pushed towards a corner of its cell leaves one of its hexes at 0.18, and a
 // vertex of the boundary (Fixed) moved inward leaves a boundary hex at 0.20 whose only free vertex
-// is its inner corner. Both are lifted above 0.3 by the free vertices alone; no hex ends below both
-// what it was and 0.3, neither the least nor the mean scaled Jacobian falls, and no other vertex
-// moves.
+// is its inner corner. Both are lifted above 0.3 by the free vertices alone; no hex crosses below
+// 0.3, neither the least nor the mean scaled Jacobian falls, and no other vertex moves.
 TEST(RaiseWorstHexes, LiftsTheHexesBelowTheBarWithoutLoweringAnyOther) {
   const int n = 4;
   HexMesh grid = test::hex_grid(n);
@@ -205,7 +204,10 @@ TEST(RaiseWorstHexes, LiftsTheHexesBelowTheBarWithoutLoweringAnyOther) {
   EXPECT_DOUBLE_EQ(r.min_before, sj_before.minCoeff());
   EXPECT_DOUBLE_EQ(r.min_after, sj.minCoeff());
   EXPECT_GT(r.min_after, 0.4);
-  for (Eigen::Index h = 0; h < sj.size(); ++h) EXPECT_GE(sj[h], std::min(sj_before[h], 0.3)) << "hex " << h;
+  for (Eigen::Index h = 0; h < sj.size(); ++h) {
+    EXPECT_GE(sj[h], r.min_before) << "hex " << h;
+    if (sj_before[h] >= 0.3) EXPECT_GE(sj[h], 0.3) << "hex " << h;
+  }
   EXPECT_GE(sj.mean(), sj_before.mean());
   for (size_t v = 0; v < roles.size(); ++v) {
     if (roles[v] == VertexRole::Free) continue;
