@@ -206,7 +206,9 @@ TEST(RaiseWorstHexes, LiftsTheHexesBelowTheBarWithoutLoweringAnyOther) {
   EXPECT_GT(r.min_after, 0.4);
   for (Eigen::Index h = 0; h < sj.size(); ++h) {
     EXPECT_GE(sj[h], r.min_before) << "hex " << h;
-    if (sj_before[h] >= 0.3) EXPECT_GE(sj[h], 0.3) << "hex " << h;
+    if (sj_before[h] >= 0.3) {
+      EXPECT_GE(sj[h], 0.3) << "hex " << h;
+    }
   }
   EXPECT_GE(sj.mean(), sj_before.mean());
   for (size_t v = 0; v < roles.size(); ++v) {
