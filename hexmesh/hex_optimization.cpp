@@ -508,11 +508,25 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
   return out;
 }
 
-WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt) {
+WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt,
+                                const TriMesh* surface, const SurfaceProjector* projector) {
   check_roles("raise_worst_hexes", roles, mesh);
   WorstHexRaise out;
   Eigen::VectorXd sj = scaled_jacobians(mesh);
   if (sj.size() == 0) return out;
+  // With a surface, OnSurface vertices move too, on it, under the coverage guard.
+  std::optional<SurfaceProjector> own;
+  if (surface && !projector) projector = &own.emplace(*surface);
+  Eigen::MatrixX4i boundary;
+  Eigen::VectorXd distance;
+  double within = 0;
+  if (surface) {
+    boundary = hex_boundary(mesh.H);
+    const double tolerance = opt.cover_within * bounding_box_diagonal(surface->V);
+    distance = surface_fidelity(mesh, *surface, tolerance).surface_distance;
+    within = std::min(distance.maxCoeff(), tolerance);
+  }
+  const Eigen::MatrixX3d origin = mesh.V;
   out.min_before = sj.minCoeff();
   out.below_before = static_cast<int>((sj.array() < opt.below).count());
   const auto hexes = vertex_hexes(mesh);
@@ -533,14 +547,15 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
     directions.push_back(Eigen::RowVector3d(corner & 1 ? -1 : 1, corner & 2 ? -1 : 1, corner & 4 ? -1 : 1) / std::sqrt(3.0));
   std::vector<double> trial;
   for (int sweep = 0; sweep < opt.sweeps; ++sweep) {
-    // The free vertices of the hexes below opt.below, the vertex of the worst hex first.
+    // The vertices that may move of the hexes below opt.below, the vertex of the worst hex first.
     std::vector<std::pair<double, int>> queue;
     std::vector<char> queued(mesh.V.rows(), 0);
     for (Eigen::Index h = 0; h < sj.size(); ++h)
       if (sj[h] < opt.below)
         for (int k = 0; k < 8; ++k) {
           const int v = mesh.H(h, k);
-          if (roles[v] == VertexRole::Free && !queued[v]) queued[v] = 1, queue.emplace_back(sj[h], v);
+          if ((roles[v] == VertexRole::Free || (surface && roles[v] == VertexRole::OnSurface)) && !queued[v])
+            queued[v] = 1, queue.emplace_back(sj[h], v);
         }
     std::sort(queue.begin(), queue.end());
     int moved = 0;
@@ -561,6 +576,13 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
       for (double step = 0.25; step >= 1.0 / 32 && best == worst; step *= 0.5)
         for (const auto& d : directions) {
           mesh.V.row(v) = start + step * spacing * d;
+          if (roles[v] == VertexRole::OnSurface) {
+            const Eigen::RowVector3d p = mesh.V.row(v);
+            const Eigen::RowVector3d on = projector->closest(p.transpose()).transpose();
+            // Not across a thin part, and at most half an edge from where the pass found it.
+            if ((on - p).norm() > step * spacing || (on - origin.row(v)).norm() > 0.5 * spacing) continue;
+            mesh.V.row(v) = on;
+          }
           double q = 1, trial_sum = 0;
           bool allowed = true;
           for (size_t i = 0; i < star.size() && allowed; ++i) {
@@ -573,6 +595,12 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
           if (trial_sum < sum) allowed = false;  // the mean never falls
           if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);
         }
+      if (best > worst && roles[v] == VertexRole::OnSurface) {
+        mesh.V.row(v) = start;
+        Eigen::MatrixX3d after = mesh.V;
+        after.row(v) = best_position;
+        if (!keeps_surface_covered(boundary, mesh.V, after, {v}, *surface, 0, distance, within)) best_position = start, best = worst;
+      }
       mesh.V.row(v) = best_position;
       if (best > worst) {
         ++moved;

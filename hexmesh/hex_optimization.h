@@ -171,7 +171,12 @@ Release release_inverted(HexMesh& mesh, const std::vector<VertexRole>& roles, co
 struct WorstHexOptions {
   /// The hexes to raise: those below this scaled Jacobian (the least minimum).
   double below = 0.3;
-  int sweeps = 20;  ///< passes over their free vertices at most (until one moves none)
+  int sweeps = 20;  ///< passes over their vertices at most (until one moves none)
+  /// With a surface: a step of an OnSurface vertex is kept only if no vertex of the surface ends
+  /// farther from the hex boundary than it was, unless it stays within this fraction of the
+  /// surface's bounding-box diagonal and of the farthest distance before (keeps_surface_covered()):
+  /// neither the Hausdorff distance nor the far area (at this tolerance) can grow.
+  double cover_within = 0.005;
 };
 
 struct WorstHexRaise {
@@ -180,16 +185,20 @@ struct WorstHexRaise {
   double min_before = 1, min_after = 1;   ///< least scaled Jacobian of the mesh
 };
 
-/// Max-min pattern search on the Free vertices of the hexes below opt.below, worst hex first:
-/// each tries steps of a quarter down to a 32nd of its mean edge length along the 6 axis and 8
-/// diagonal directions and takes the one that raises the least scaled Jacobian of its hexes most,
-/// provided that the sum of their scaled Jacobians does not fall and that none of them at or above
-/// opt.below ends below it (those below may fall, but not below the least, which rises). So
-/// neither the mesh's minimum nor its mean falls, no hex crosses below opt.below, and no other
-/// vertex moves (the boundary stays where it is).
+/// Max-min pattern search on the Free vertices of the hexes below opt.below, worst hex first, and
+/// with `surface` on their OnSurface vertices too: each tries steps of a quarter down to a 32nd of
+/// its mean edge length along the 6 axis and 8 diagonal directions (an OnSurface vertex to the
+/// surface point closest to the step, at most half its edge length from where the pass found it)
+/// and takes the one that raises the least scaled Jacobian of its hexes most, provided that the
+/// sum of their scaled Jacobians does not fall and that none of them at or above opt.below ends
+/// below it (those below may fall, but not below the least, which rises); an OnSurface vertex's
+/// step also has to keep the surface covered (opt.cover_within). So neither the mesh's minimum nor
+/// its mean falls, no hex crosses below opt.below, Fixed vertices stay, and the Hausdorff distance
+/// does not grow. `projector` (of `surface`) is built if not given.
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
-WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt = {});
+WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt = {},
+                                const TriMesh* surface = nullptr, const SurfaceProjector* projector = nullptr);
 
 /// Moves every free vertex towards the centroid of its edge neighbours when that does not lower
 /// the lowest scaled Jacobian of its hexes (so an inverted hex can only get better), in sweeps.

@@ -272,7 +272,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     }
     if (opt.worst_hexes.sweeps > 0) {
       const auto t_worst = std::chrono::steady_clock::now();
-      r.worst_hexes = raise_worst_hexes(r.hexes.hex, roles, opt.worst_hexes);
+      r.worst_hexes = raise_worst_hexes(r.hexes.hex, roles, opt.worst_hexes, &surface, &projector);
       r.seconds_worst_hexes = seconds_since(t_worst);
     }
   };

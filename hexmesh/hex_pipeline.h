@@ -95,8 +95,9 @@ struct HexPipelineOptions {
   /// 0.007 / 0.859 -> 0.007 / 0.872; hexes below 0.3 on goathead 333 -> 185, rockerarm 154 -> 99
   /// (a7753f3, before the put-back).
   int polish_iterations = 200;
-  /// Last of all, a max-min pattern search on the free vertices of the hexes still below
-  /// worst_hexes.below (raise_worst_hexes(); sweeps 0: none). It moves no boundary vertex.
+  /// Last of all, a max-min pattern search on the free and surface vertices of the hexes still
+  /// below worst_hexes.below (raise_worst_hexes(); sweeps 0: none): neither the minimum, the mean,
+  /// the Hausdorff distance nor the far area can get worse.
   WorstHexOptions worst_hexes;
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.

@@ -57,7 +57,7 @@ SurfaceFidelity surface_fidelity(const HexMesh& hex, const TriMesh& surface, dou
 
 bool keeps_surface_covered(const Eigen::MatrixX4i& boundary, const Eigen::MatrixX3d& before, const Eigen::MatrixX3d& after,
                            const std::vector<int>& moved, const TriMesh& surface, double tolerance,
-                           Eigen::VectorXd& distance) {
+                           Eigen::VectorXd& distance, double within) {
   std::vector<char> is_moved(static_cast<size_t>(before.rows()), 0);
   for (int v : moved) is_moved[static_cast<size_t>(v)] = 1;
   Eigen::AlignedBox3d changed;
@@ -78,9 +78,9 @@ bool keeps_surface_covered(const Eigen::MatrixX4i& boundary, const Eigen::Matrix
   Eigen::MatrixX3d points(static_cast<Eigen::Index>(affected.size()), 3);
   for (size_t i = 0; i < affected.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = surface.V.row(affected[i]);
   const Eigen::VectorXd now = distances_to_surface(points, quad_triangles(after, boundary));
-  const double farthest = distance.maxCoeff();
+  const double bound = within >= 0 ? within : distance.maxCoeff();
   for (size_t i = 0; i < affected.size(); ++i)
-    if (now[static_cast<Eigen::Index>(i)] > std::max(distance[affected[i]] + tolerance, farthest)) return false;
+    if (now[static_cast<Eigen::Index>(i)] > std::max(distance[affected[i]] + tolerance, bound)) return false;
   for (size_t i = 0; i < affected.size(); ++i) distance[affected[i]] = now[static_cast<Eigen::Index>(i)];
   return true;
 }

@@ -29,10 +29,10 @@ SurfaceFidelity surface_fidelity(const HexMesh& hex, const TriMesh& surface, dou
 
 /// A guard for steps that move boundary vertices of a hex mesh along the surface: whether moving
 /// the vertices `moved` from `before` to `after` (the other rows equal) leaves every vertex of the
-/// surface within max(its distance before + `tolerance`, the farthest distance before) of the hex
-/// boundary: the step never takes the hex boundary farther from the surface than it already is
-/// somewhere (the surface's side of the Hausdorff distance does not grow), and elsewhere pulls
-/// it at most `tolerance` farther off. (With `tolerance` alone as the bound, bunny at 10,000 cells
+/// surface within max(its distance before + `tolerance`, `within`) of the hex boundary, `within`
+/// being the farthest distance before unless given (>= 0): the step never takes the hex boundary
+/// farther from the surface than it already is somewhere (the surface's side of the Hausdorff
+/// distance does not grow), and elsewhere pulls it at most `tolerance` farther off. (With `tolerance` alone as the bound, bunny at 10,000 cells
 /// kept too few releases and its mean scaled Jacobian fell 0.882 -> 0.835.) Only the surface
 /// vertices that can be affected are measured again: those no farther from the bounding box of the
 /// moved boundary quads (before and after) than from the hex boundary.
@@ -41,6 +41,6 @@ SurfaceFidelity surface_fidelity(const HexMesh& hex, const TriMesh& surface, dou
 ///        (SurfaceFidelity::surface_distance); updated to `after` when the result is true
 bool keeps_surface_covered(const Eigen::MatrixX4i& boundary, const Eigen::MatrixX3d& before, const Eigen::MatrixX3d& after,
                            const std::vector<int>& moved, const TriMesh& surface, double tolerance,
-                           Eigen::VectorXd& distance);
+                           Eigen::VectorXd& distance, double within = -1);
 
 }  // namespace polyhex

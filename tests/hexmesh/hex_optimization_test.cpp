@@ -9,6 +9,7 @@
 #include "core/exact_geometry.h"
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_quality.h"
+#include "hexmesh/surface_fidelity.h"
 #include "support/test_support.h"
 
 namespace polyhex {
@@ -216,6 +217,38 @@ TEST(RaiseWorstHexes, LiftsTheHexesBelowTheBarWithoutLoweringAnyOther) {
     ASSERT_TRUE(grid.V.row(static_cast<Eigen::Index>(v)) == before.V.row(static_cast<Eigen::Index>(v))) << "vertex " << v;
   }
   EXPECT_THROW(raise_worst_hexes(grid, std::vector<VertexRole>(3, VertexRole::Free)), InvalidInput);
+}
+
+// A vertex of the top face slid off its place along the face: one hex under it sinks to 0.08.
+// The free vertices alone lift it a little; with the surface the face vertex moves too, back along
+// the face (on it) and at most half an edge, and the hex ends above 0.3; the box edges (Fixed) stay
+// and the boundary keeps the surface covered.
+TEST(RaiseWorstHexes, SurfaceVerticesMoveOnTheSurfaceUnderTheCoverageGuard) {
+  const int n = 4;
+  HexMesh grid = test::hex_grid(n);
+  const std::vector<VertexRole> roles = box_roles(grid, n);
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
+  const int top = vertex(n, 2, 2, n);
+  grid.V.row(top) += Eigen::RowVector3d(0.5, 0.45, 0);
+  const HexMesh before = grid;
+  const double hausdorff_before = surface_fidelity(grid, box, 0.01).hausdorff;
+  HexMesh free_only = grid;
+  const WorstHexRaise r_free = raise_worst_hexes(free_only, roles);
+  ASSERT_LT(r_free.min_before, 0.1);
+  EXPECT_GE(r_free.min_after, r_free.min_before);
+  EXPECT_TRUE(free_only.V.row(top) == before.V.row(top));
+  const WorstHexRaise r = raise_worst_hexes(grid, roles, {}, &box);
+  EXPECT_GT(r.min_after, 0.3);
+  EXPECT_GT(r.min_after, r_free.min_after);
+  EXPECT_EQ(r.below_after, 0);
+  EXPECT_NEAR(grid.V(top, 2), n, 1e-12);  // on the top face
+  EXPECT_LT((grid.V.row(top) - before.V.row(top)).norm(), 0.6);
+  EXPECT_LT((grid.V.row(top) - test::hex_grid(n).V.row(top)).norm(), (before.V.row(top) - test::hex_grid(n).V.row(top)).norm());
+  for (size_t v = 0; v < roles.size(); ++v) {
+    if (roles[v] != VertexRole::Fixed) continue;
+    ASSERT_TRUE(grid.V.row(static_cast<Eigen::Index>(v)) == before.V.row(static_cast<Eigen::Index>(v))) << "vertex " << v;
+  }
+  EXPECT_LE(surface_fidelity(grid, box, 0.01).hausdorff, hausdorff_before + 1e-12);
 }
 
 TEST(UntangleHexes, RejectsRolesOfTheWrongSize) {
