@@ -514,6 +514,9 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   WorstHexRaise out;
   Eigen::VectorXd sj = scaled_jacobians(mesh);
   if (sj.size() == 0) return out;
+  out.min_before = out.min_after = sj.minCoeff();
+  out.below_before = out.below_after = static_cast<int>((sj.array() < opt.below).count());
+  if (out.below_before == 0) return out;
   // With a surface, OnSurface vertices move too, on it, under the coverage guard.
   std::optional<SurfaceProjector> own;
   if (surface && !projector) projector = &own.emplace(*surface);
@@ -527,8 +530,6 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
     within = std::min(distance.maxCoeff(), tolerance);
   }
   const Eigen::MatrixX3d origin = mesh.V;
-  out.min_before = sj.minCoeff();
-  out.below_before = static_cast<int>((sj.array() < opt.below).count());
   const auto hexes = vertex_hexes(mesh);
   std::vector<std::vector<int>> neighbours(mesh.V.rows());
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
