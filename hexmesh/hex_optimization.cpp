@@ -530,6 +530,7 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
     within = std::min(distance.maxCoeff(), tolerance);
   }
   const Eigen::MatrixX3d origin = mesh.V;
+  Eigen::MatrixX3d shadow = surface ? mesh.V : Eigen::MatrixX3d();  // mesh.V but for the step tried
   const auto hexes = vertex_hexes(mesh);
   std::vector<std::vector<int>> neighbours(mesh.V.rows());
   for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
@@ -596,13 +597,13 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
           if (trial_sum < sum) allowed = false;  // the mean never falls
           if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);
         }
+      mesh.V.row(v) = start;
       if (best > worst && roles[v] == VertexRole::OnSurface) {
-        mesh.V.row(v) = start;
-        Eigen::MatrixX3d after = mesh.V;
-        after.row(v) = best_position;
-        if (!keeps_surface_covered(boundary, mesh.V, after, {v}, *surface, 0, distance, within)) best_position = start, best = worst;
+        shadow.row(v) = best_position;
+        if (!keeps_surface_covered(boundary, mesh.V, shadow, {v}, *surface, 0, distance, within)) best_position = start, best = worst;
       }
       mesh.V.row(v) = best_position;
+      if (surface) shadow.row(v) = best_position;
       if (best > worst) {
         ++moved;
         for (int h : star) sj[h] = hex_sj(mesh, h);

@@ -174,8 +174,9 @@ struct WorstHexOptions {
   int sweeps = 20;  ///< passes over their vertices at most (until one moves none)
   /// With a surface: a step of an OnSurface vertex is kept only if no vertex of the surface ends
   /// farther from the hex boundary than it was, unless it stays within this fraction of the
-  /// surface's bounding-box diagonal and of the farthest distance before (keeps_surface_covered()):
-  /// neither the Hausdorff distance nor the far area (at this tolerance) can grow.
+  /// surface's bounding-box diagonal and of the farthest distance before (keeps_surface_covered(),
+  /// to one diagonal split of the quads): the Hausdorff distance and the far area at this tolerance
+  /// are guarded.
   double cover_within = 0.005;
 };
 
@@ -193,8 +194,9 @@ struct WorstHexRaise {
 /// sum of their scaled Jacobians does not fall and that none of them at or above opt.below ends
 /// below it (those below may fall, but not below the least, which rises); an OnSurface vertex's
 /// step also has to keep the surface covered (opt.cover_within). So neither the mesh's minimum nor
-/// its mean falls, no hex crosses below opt.below, Fixed vertices stay, and the Hausdorff distance
-/// does not grow. `projector` (of `surface`) is built if not given.
+/// its mean falls, no hex crosses below opt.below, Fixed vertices stay, and the surface's distance
+/// to the hex boundary grows nowhere beyond opt.cover_within as keeps_surface_covered() measures it
+/// (to one diagonal split of the quads). `projector` (of `surface`) is built if not given.
 /// @param roles  #V
 /// @throws InvalidInput if roles does not have #V entries
 WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& roles, const WorstHexOptions& opt = {},

@@ -96,8 +96,8 @@ struct HexPipelineOptions {
   /// (a7753f3, before the put-back).
   int polish_iterations = 200;
   /// Last of all, a max-min pattern search on the free and surface vertices of the hexes still
-  /// below worst_hexes.below (raise_worst_hexes(); sweeps 0: none): neither the minimum, the mean,
-  /// the Hausdorff distance nor the far area can get worse.
+  /// below worst_hexes.below (raise_worst_hexes(); sweeps 0: none): the minimum and the mean
+  /// cannot fall, the surface's distance to the hex boundary is guarded.
   WorstHexOptions worst_hexes;
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
