@@ -77,7 +77,27 @@ bool keeps_surface_covered(const Eigen::MatrixX4i& boundary, const Eigen::Matrix
   if (affected.empty()) return true;
   Eigen::MatrixX3d points(static_cast<Eigen::Index>(affected.size()), 3);
   for (size_t i = 0; i < affected.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = surface.V.row(affected[i]);
-  const Eigen::VectorXd now = distances_to_surface(points, quad_triangles(after, boundary));
+  // Each affected point's new distance is at most its distance before plus the largest move (the
+  // quads it was closest to moved no more), so only the quads within that reach of the points can
+  // hold the closest point: the same distances as against the whole boundary, from a small tree.
+  double shift = 0, reach = 0;
+  for (int v : moved) shift = std::max(shift, (after.row(v) - before.row(v)).norm());
+  Eigen::AlignedBox3d near_points;
+  for (size_t i = 0; i < affected.size(); ++i) {
+    near_points.extend(points.row(static_cast<Eigen::Index>(i)).transpose());
+    reach = std::max(reach, distance[affected[i]] + shift);
+  }
+  near_points.min().array() -= reach;
+  near_points.max().array() += reach;
+  std::vector<Eigen::Index> near_quads;
+  for (Eigen::Index q = 0; q < boundary.rows(); ++q) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 4; ++k) box.extend(after.row(boundary(q, k)).transpose());
+    if (box.intersects(near_points)) near_quads.push_back(q);
+  }
+  Eigen::MatrixX4i local(static_cast<Eigen::Index>(near_quads.size()), 4);
+  for (size_t i = 0; i < near_quads.size(); ++i) local.row(static_cast<Eigen::Index>(i)) = boundary.row(near_quads[i]);
+  const Eigen::VectorXd now = distances_to_surface(points, quad_triangles(after, local));
   const double bound = within >= 0 ? within : distance.maxCoeff();
   for (size_t i = 0; i < affected.size(); ++i)
     if (now[static_cast<Eigen::Index>(i)] > std::max(distance[affected[i]] + tolerance, bound)) return false;
