@@ -51,6 +51,19 @@ double min_sj(const HexMesh& m, const std::vector<int>& hexes) {
   return q;
 }
 
+// The mean length of the edges at vertex v of its hexes `star`, each edge counted once per hex.
+double mean_edge_at(const HexMesh& m, const std::vector<int>& star, int v) {
+  double edge = 0;
+  int count = 0;
+  for (int h : star)
+    for (const auto& e : kHexEdges)
+      if (m.H(h, e[0]) == v || m.H(h, e[1]) == v) {
+        edge += (m.V.row(m.H(h, e[0])) - m.V.row(m.H(h, e[1]))).norm();
+        ++count;
+      }
+  return edge / std::max(count, 1);
+}
+
 // The quality of a vertex's hexes as smoothing ranks it: fewer inverted first, then a higher worst
 // scaled Jacobian (raising the worst alone can invert two others).
 struct VertexQuality {
@@ -453,17 +466,8 @@ bool release_region(HexMesh& mesh, const std::vector<VertexRole>& roles, const B
   // 10,000 cells: Hausdorff 0.090 of the diagonal with this bound at 1 and 1.5 edge lengths, 0.168
   // at 2 and without it). Too tight, it keeps hexes inverted (goathead 3 at 1, 1 at 2; the sphere
   // of the tests 4 at 1, 0 at 1.5).
-  for (int v : freed) {
-    double edge = 0;
-    int count = 0;
-    for (int h : hexes[v])
-      for (const auto& e : kHexEdges)
-        if (mesh.H(h, e[0]) == v || mesh.H(h, e[1]) == v) {
-          edge += (mesh.V.row(mesh.H(h, e[0])) - mesh.V.row(mesh.H(h, e[1]))).norm();
-          ++count;
-        }
-    if ((trial.V.row(v) - mesh.V.row(v)).norm() > opt.max_slide * edge / std::max(count, 1)) return false;
-  }
+  for (int v : freed)
+    if ((trial.V.row(v) - mesh.V.row(v)).norm() > opt.max_slide * mean_edge_at(mesh, hexes[v], v)) return false;
   load(trial);
   untangle_hexes(part, second, opt.untangle, targets);  // the interior follows the freed vertices' new positions
   store(trial);
@@ -532,12 +536,6 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   const Eigen::MatrixX3d origin = mesh.V;
   Eigen::MatrixX3d shadow = surface ? mesh.V : Eigen::MatrixX3d();  // mesh.V but for the step tried
   const auto hexes = vertex_hexes(mesh);
-  std::vector<std::vector<int>> neighbours(mesh.V.rows());
-  for (Eigen::Index h = 0; h < mesh.H.rows(); ++h)
-    for (const auto& e : kHexEdges) {
-      neighbours[mesh.H(h, e[0])].push_back(mesh.H(h, e[1]));
-      neighbours[mesh.H(h, e[1])].push_back(mesh.H(h, e[0]));
-    }
   std::vector<Eigen::RowVector3d> directions;
   for (int axis = 0; axis < 3; ++axis)
     for (double sign : {1.0, -1.0}) {
@@ -568,9 +566,7 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
       for (int h : star) worst = std::min(worst, sj[h]);
       if (worst >= opt.below) continue;  // raised by a neighbour's move in this sweep
       const Eigen::RowVector3d start = mesh.V.row(v);
-      double spacing = 0;
-      for (int w : neighbours[v]) spacing += (mesh.V.row(w) - start).norm();
-      spacing /= static_cast<double>(std::max<size_t>(neighbours[v].size(), 1));
+      const double spacing = mean_edge_at(mesh, star, v);
       double best = worst, sum = 0;
       for (int h : star) sum += sj[h];
       Eigen::RowVector3d best_position = start;
