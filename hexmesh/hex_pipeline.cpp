@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -25,9 +26,22 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   map_opt.optimize = opt.optimize_rounds > 0;
   map_opt.alpha = opt.alpha;
   map_opt.max_iterations = opt.optimize_rounds;
+  map_opt.max_angle_distortion = opt.max_angle_distortion;
+  // A tangled map fails here, before TetGen spends minutes on its split surface.
+  auto volume_of = [&](const PolycubeMap& m) {
+    if (m.tangled) {
+      char what[160];
+      std::snprintf(what, sizeof what, "polycube map: angle distortion %.1f at %d corners (at most %.1f)",
+                    m.initial.angle, static_cast<int>(m.domain_V.rows()), opt.max_angle_distortion);
+      throw MeshingError(std::string(what) + ": the layout's patch boundaries wind around each other (it split the " +
+                         std::to_string(surface.V.rows()) + " vertices of the surface to " +
+                         std::to_string(m.surface.V.rows()) + ")");
+    }
+    return map_volume(m.surface, m.U, opt.volume);
+  };
   r.surface = polycube_map(surface, genus, map_opt);
   try {
-    r.volume = map_volume(r.surface.surface, r.surface.U, opt.volume);
+    r.volume = volume_of(r.surface);
   } catch (const MeshingError& untwisted) {
     // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
     // tets around it: kitten), but its volume map can fail where the twisted one's does not
@@ -42,7 +56,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     }
     if (twisted.seed.voxels == r.surface.seed.voxels) throw;  // no twisted corner was removed: the same map
     try {
-      r.volume = map_volume(twisted.surface, twisted.U, opt.volume);
+      r.volume = volume_of(twisted);
     } catch (const MeshingError& e) {
       throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
     }

@@ -47,6 +47,9 @@ struct HexPipelineOptions {
   int optimize_rounds = 1;           ///< rounds of Algorithm 1 on the surface map (--optimize-rounds; 0: the initial map)
   double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer
+  /// PolycubeMapOptions::max_angle_distortion: a tangled surface map fails fast, before the
+  /// optimization and the volume stage (fertility: exit 3 after about 20 s, not minutes).
+  double max_angle_distortion = 10;
   VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
   SlidingOptions sliding;  ///< boundary vertices sliding on the surface after untangling (--no-sliding: rounds 0)
   /// Boundary quads relaxed towards squares before untangling (iterations 0: not), polycube

@@ -219,7 +219,8 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   out.initial = distortion(out.layout, maps.U);
   out.initial.per_triangle_angle.resize(0);
   out.initial.per_triangle_area.resize(0);
-  if (opt.optimize && valid(out.layout, domain, maps.U)) {
+  out.tangled = out.initial.angle > opt.max_angle_distortion;
+  if (opt.optimize && !out.tangled && valid(out.layout, domain, maps.U)) {
     out.optimized = true;
     Eigen::MatrixX3d corner_points(domain.V.rows(), 3);
     for (Eigen::Index c = 0; c < domain.V.rows(); ++c) corner_points.row(c) = out.layout.mesh.V.row(out.layout.corner_vertex[c]);

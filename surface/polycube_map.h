@@ -1,6 +1,7 @@
 #pragma once
 // The surface stage end to end: polycube domain under a corner budget, the map f: S -> P, and its
 // optimization (the thesis's Algorithm 1).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ struct PolycubeMapOptions {
   double seed_angle_spread = 1.5;
   /// PolycubeSeedOptions::untwist: no twisted corner (voxel_set.h, is_twisted) in the domain.
   bool untwist = true;
+  /// A first map (the chosen seed's, before Algorithm 1) with a higher angle distortion is
+  /// returned as it is, without the optimization, which on its split surface takes minutes, and
+  /// PolycubeMap::tangled says so: its layout's patch boundaries wind around each other (fertility
+  /// at 164 corners: 134.8, its 4,494 vertices split to 381,529). The valid maps of
+  /// bench/polycube.md and bench/holdout.md stay below 6. Infinity: every map is optimized.
+  double max_angle_distortion = std::numeric_limits<double>::infinity();
   CornerOptimizationOptions corners;
 };
 
@@ -71,6 +78,7 @@ struct PolycubeMap {
   Eigen::MatrixX3d U;      ///< #surface.V images on the domain, output coordinates
   Distortion distortion;   ///< of the final map, per CONTRACT.md
   Distortion initial;      ///< of the map before the optimization (per-triangle values left empty)
+  bool tangled = false;    ///< initial.angle exceeds PolycubeMapOptions::max_angle_distortion: not optimized
   int flipped = 0;         ///< triangles whose image faces against its facet's axis
   int degenerate = 0;      ///< triangles whose image area is (numerically) zero
   // Algorithm 1

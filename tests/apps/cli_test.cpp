@@ -237,6 +237,22 @@ TEST(CliPolycube, BudgetTooSmallForTheGenusExits3WithTheSmallestThatWorks) {
 namespace polyhex {
 namespace {
 
+// Fertility's layout at the corners it needs winds its patch boundaries around each other (angle
+// distortion over 100): hex says so and exits 3 before the optimization and the volume stage.
+TEST(CliHex, ATangledSurfaceMapExits3BeforeTheVolumeStage) {
+  POLYHEX_REQUIRE_SHARED();
+  const std::string dir = test::scratch_dir();
+  const auto r = run_polyhex("--quiet hex " + test::shared_mesh("fertility.off") + " -o " + dir + "/f.vtu --report " +
+                             dir + "/f.json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("angle distortion"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("wind around each other"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("TetGen"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/f.vtu"));
+  EXPECT_FALSE(fs::exists(dir + "/f.json"));
+}
+
 TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   const std::string dir = test::scratch_dir();
   write_surface(dir + "/sphere.off", test::sphere_surface(3));

@@ -322,6 +322,24 @@ TEST(PolycubeMap, Livesu2015BoundariesMapOrNameABudgetThatMaps) {
 
 // Algorithm 1: every accepted step lowers the energy, neither distortion rises, the angle
 // distortion falls, and every invariant of the initial map still holds.
+// A first map above the bound is returned as it is, valid but not optimized, and marked tangled.
+TEST(PolycubeMap, AFirstMapAboveTheAngleBoundIsNotOptimizedAndMarkedTangled) {
+  const TriMesh s = test::sphere_surface(4);
+  PolycubeMapOptions opt = optimized_map(8, 1);
+  const PolycubeMap free = polycube_map(s, 0, opt);
+  EXPECT_FALSE(free.tangled);
+  EXPECT_TRUE(free.optimized);
+  opt.max_angle_distortion = 0.999 * free.initial.angle;
+  const PolycubeMap bound = polycube_map(s, 0, opt);
+  expect_valid_map("sphere above the bound", s, bound);
+  EXPECT_TRUE(bound.tangled);
+  EXPECT_FALSE(bound.optimized);
+  EXPECT_EQ(bound.initial.angle, free.initial.angle) << "the same first map";
+  EXPECT_EQ(bound.distortion.angle, bound.initial.angle);
+  opt.max_angle_distortion = 1.001 * free.initial.angle;
+  EXPECT_FALSE(polycube_map(s, 0, opt).tangled);
+}
+
 TEST(PolycubeMap, OptimizationLowersEnergyAndDistortionAndKeepsTheMapValid) {
   POLYHEX_REQUIRE_SHARED();
   for (const auto& [name, budget] : {std::pair{"max-planck.obj", 8}, std::pair{"spot.obj", 20}}) {
