@@ -521,7 +521,8 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   out.min_before = out.min_after = sj.minCoeff();
   out.below_before = out.below_after = static_cast<int>((sj.array() < opt.below).count());
   if (out.below_before == 0) return out;
-  // With a surface, OnSurface vertices move too, on it, under the coverage guard.
+  // With a surface, OnSurface vertices move too, on it, under the coverage guard, and so do the
+  // Fixed ones with opt.move_fixed.
   std::optional<SurfaceProjector> own;
   if (surface && !projector) projector = &own.emplace(*surface);
   Eigen::MatrixX4i boundary;
@@ -546,67 +547,75 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   for (int corner = 0; corner < 8; ++corner)
     directions.push_back(Eigen::RowVector3d(corner & 1 ? -1 : 1, corner & 2 ? -1 : 1, corner & 4 ? -1 : 1) / std::sqrt(3.0));
   std::vector<double> trial;
-  for (int sweep = 0; sweep < opt.sweeps; ++sweep) {
-    // The vertices that may move of the hexes below opt.below, the vertex of the worst hex first.
-    std::vector<std::pair<double, int>> queue;
-    std::vector<char> queued(mesh.V.rows(), 0);
-    for (Eigen::Index h = 0; h < sj.size(); ++h)
-      if (sj[h] < opt.below)
-        for (int k = 0; k < 8; ++k) {
-          const int v = mesh.H(h, k);
-          if ((roles[v] == VertexRole::Free || (surface && roles[v] == VertexRole::OnSurface)) && !queued[v])
-            queued[v] = 1, queue.emplace_back(sj[h], v);
-        }
-    std::sort(queue.begin(), queue.end());
-    int moved = 0;
-    for (const auto& entry : queue) {
-      const int v = entry.second;
-      const std::vector<int>& star = hexes[v];
-      double worst = 1;
-      for (int h : star) worst = std::min(worst, sj[h]);
-      if (worst >= opt.below) continue;  // raised by a neighbour's move in this sweep
-      const Eigen::RowVector3d start = mesh.V.row(v);
-      const double spacing = mean_edge_at(mesh, star, v);
-      double best = worst, sum = 0;
-      for (int h : star) sum += sj[h];
-      Eigen::RowVector3d best_position = start;
-      trial.resize(star.size());
-      for (double step = 0.25; step >= 1.0 / 32 && best == worst; step *= 0.5)
-        for (const auto& d : directions) {
-          mesh.V.row(v) = start + step * spacing * d;
-          if (roles[v] == VertexRole::OnSurface) {
-            const Eigen::RowVector3d p = mesh.V.row(v);
-            const Eigen::RowVector3d on = projector->closest(p.transpose()).transpose();
-            // Not across a thin part, and at most half an edge from where the pass found it.
-            if ((on - p).norm() > step * spacing || (on - origin.row(v)).norm() > 0.5 * spacing) continue;
-            mesh.V.row(v) = on;
+  // The Fixed vertices join in a second round of sweeps, from where the others ended: the first
+  // round is the pass without them, which the second can only improve on (moving them from the
+  // start changed the greedy order: kitten at 10,000 cells 0.172 -> 0.153).
+  const int rounds = surface && opt.move_fixed ? 2 : 1;
+  for (int round = 0; round < rounds; ++round) {
+    for (int sweep = 0; sweep < opt.sweeps; ++sweep) {
+      // The vertices that may move of the hexes below opt.below, the vertex of the worst hex first.
+      std::vector<std::pair<double, int>> queue;
+      std::vector<char> queued(mesh.V.rows(), 0);
+      for (Eigen::Index h = 0; h < sj.size(); ++h)
+        if (sj[h] < opt.below)
+          for (int k = 0; k < 8; ++k) {
+            const int v = mesh.H(h, k);
+            if ((roles[v] == VertexRole::Free || (surface && roles[v] == VertexRole::OnSurface) ||
+                 (round == 1 && roles[v] == VertexRole::Fixed)) &&
+                !queued[v])
+              queued[v] = 1, queue.emplace_back(sj[h], v);
           }
-          double q = 1, trial_sum = 0;
-          bool allowed = true;
-          for (size_t i = 0; i < star.size() && allowed; ++i) {
-            trial[i] = hex_sj(mesh, star[i]);
-            q = std::min(q, trial[i]);
-            trial_sum += trial[i];
-            // A hex at or above the bar stays there; one below it may fall while the worst rises.
-            allowed = trial[i] >= sj[star[i]] || sj[star[i]] < opt.below || trial[i] >= opt.below;
+      std::sort(queue.begin(), queue.end());
+      int moved = 0;
+      for (const auto& entry : queue) {
+        const int v = entry.second;
+        const std::vector<int>& star = hexes[v];
+        double worst = 1;
+        for (int h : star) worst = std::min(worst, sj[h]);
+        if (worst >= opt.below) continue;  // raised by a neighbour's move in this sweep
+        const Eigen::RowVector3d start = mesh.V.row(v);
+        const double spacing = mean_edge_at(mesh, star, v);
+        double best = worst, sum = 0;
+        for (int h : star) sum += sj[h];
+        Eigen::RowVector3d best_position = start;
+        trial.resize(star.size());
+        for (double step = 0.25; step >= 1.0 / 32 && best == worst; step *= 0.5)
+          for (const auto& d : directions) {
+            mesh.V.row(v) = start + step * spacing * d;
+            if (roles[v] != VertexRole::Free) {
+              const Eigen::RowVector3d p = mesh.V.row(v);
+              const Eigen::RowVector3d on = projector->closest(p.transpose()).transpose();
+              // Not across a thin part, and at most half an edge from where the pass found it.
+              if ((on - p).norm() > step * spacing || (on - origin.row(v)).norm() > 0.5 * spacing) continue;
+              mesh.V.row(v) = on;
+            }
+            double q = 1, trial_sum = 0;
+            bool allowed = true;
+            for (size_t i = 0; i < star.size() && allowed; ++i) {
+              trial[i] = hex_sj(mesh, star[i]);
+              q = std::min(q, trial[i]);
+              trial_sum += trial[i];
+              // A hex at or above the bar stays there; one below it may fall while the worst rises.
+              allowed = trial[i] >= sj[star[i]] || sj[star[i]] < opt.below || trial[i] >= opt.below;
+            }
+            if (trial_sum < sum) allowed = false;  // the mean never falls
+            if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);
           }
-          if (trial_sum < sum) allowed = false;  // the mean never falls
-          if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);
+        mesh.V.row(v) = start;
+        if (best > worst && roles[v] != VertexRole::Free) {
+          shadow.row(v) = best_position;
+          if (!keeps_surface_covered(boundary, mesh.V, shadow, {v}, *surface, 0, distance, within)) best_position = start, best = worst;
         }
-      mesh.V.row(v) = start;
-      if (best > worst && roles[v] == VertexRole::OnSurface) {
-        shadow.row(v) = best_position;
-        if (!keeps_surface_covered(boundary, mesh.V, shadow, {v}, *surface, 0, distance, within)) best_position = start, best = worst;
+        mesh.V.row(v) = best_position;
+        if (surface) shadow.row(v) = best_position;
+        if (best > worst) {
+          ++moved;
+          for (int h : star) sj[h] = hex_sj(mesh, h);
+        }
       }
-      mesh.V.row(v) = best_position;
-      if (surface) shadow.row(v) = best_position;
-      if (best > worst) {
-        ++moved;
-        for (int h : star) sj[h] = hex_sj(mesh, h);
-      }
+      out.moves += moved;
+      if (moved == 0) break;
     }
-    out.moves += moved;
-    if (moved == 0) break;
   }
   out.min_after = sj.minCoeff();
   out.below_after = static_cast<int>((sj.array() < opt.below).count());

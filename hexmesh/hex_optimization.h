@@ -178,6 +178,12 @@ struct WorstHexOptions {
   /// to one diagonal split of the quads): the Hausdorff distance and the far area at this tolerance
   /// are guarded.
   double cover_within = 0.005;
+  /// With a surface, the Fixed vertices (polycube edges and corners near creases, hex_pipeline())
+  /// of those hexes move too, as the OnSurface ones do, in a second round of sweeps after the
+  /// others have converged (so the result is never below the pass without them). They are held
+  /// through the rest of the optimization so that the boundary keeps to the creases; here the
+  /// coverage guard bounds how far the surface, creases included, may end from the hex boundary.
+  bool move_fixed = true;
 };
 
 struct WorstHexRaise {
@@ -187,7 +193,7 @@ struct WorstHexRaise {
 };
 
 /// Max-min pattern search on the Free vertices of the hexes below opt.below, worst hex first, and
-/// with `surface` on their OnSurface vertices too: each tries steps of a quarter down to a 32nd of
+/// with `surface` on their OnSurface vertices too (and on their Fixed ones, opt.move_fixed): each tries steps of a quarter down to a 32nd of
 /// its mean edge length along the 6 axis and 8 diagonal directions (an OnSurface vertex to the
 /// surface point closest to the step, at most half its edge length from where the pass found it)
 /// and takes the one that raises the least scaled Jacobian of its hexes most, provided that the

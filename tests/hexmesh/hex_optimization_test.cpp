@@ -237,7 +237,9 @@ TEST(RaiseWorstHexes, SurfaceVerticesMoveOnTheSurfaceUnderTheCoverageGuard) {
   ASSERT_LT(r_free.min_before, 0.1);
   EXPECT_GE(r_free.min_after, r_free.min_before);
   EXPECT_TRUE(free_only.V.row(top) == before.V.row(top));
-  const WorstHexRaise r = raise_worst_hexes(grid, roles, {}, &box);
+  WorstHexOptions held;
+  held.move_fixed = false;
+  const WorstHexRaise r = raise_worst_hexes(grid, roles, held, &box);
   EXPECT_GT(r.min_after, 0.3);
   EXPECT_GT(r.min_after, r_free.min_after);
   EXPECT_EQ(r.below_after, 0);
@@ -248,6 +250,35 @@ TEST(RaiseWorstHexes, SurfaceVerticesMoveOnTheSurfaceUnderTheCoverageGuard) {
     if (roles[v] != VertexRole::Fixed) continue;
     ASSERT_TRUE(grid.V.row(static_cast<Eigen::Index>(v)) == before.V.row(static_cast<Eigen::Index>(v))) << "vertex " << v;
   }
+  EXPECT_LE(surface_fidelity(grid, box, 0.01).hausdorff, hausdorff_before + 1e-12);
+}
+
+// With the whole boundary Fixed, a vertex of a box edge slid off the edge onto the top face: a
+// hex under it sinks to 0.08. Held, it stays and the interior lifts the hex only partly; with
+// move_fixed it moves back towards the edge, on the surface, the hex ends higher and the surface
+// is covered at least as before.
+TEST(RaiseWorstHexes, FixedVerticesOfTheWorstHexesMoveWithMoveFixed) {
+  const int n = 4;
+  HexMesh grid = test::hex_grid(n);
+  const std::vector<VertexRole> roles = boundary_fixed(n);
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
+  const int edge = vertex(n, 2, 0, n);
+  ASSERT_EQ(roles[static_cast<size_t>(edge)], VertexRole::Fixed);
+  grid.V.row(edge) += Eigen::RowVector3d(0.5, 0.45, 0);
+  const HexMesh before = grid;
+  const double hausdorff_before = surface_fidelity(grid, box, 0.01).hausdorff;
+  HexMesh kept = grid;
+  WorstHexOptions held;
+  held.move_fixed = false;
+  const WorstHexRaise r_held = raise_worst_hexes(kept, roles, held, &box);
+  ASSERT_LT(r_held.min_before, 0.1);
+  EXPECT_TRUE(kept.V.row(edge) == before.V.row(edge));
+  const WorstHexRaise r = raise_worst_hexes(grid, roles, {}, &box);
+  std::cout << "min " << r.min_before << " -> " << r_held.min_after << " held, " << r.min_after << " moved\n";
+  EXPECT_GT(r.min_after, r_held.min_after);
+  EXPECT_NEAR(grid.V(edge, 2), n, 1e-12);  // on the top face
+  const Eigen::RowVector3d home = test::hex_grid(n).V.row(edge);
+  EXPECT_LT((grid.V.row(edge) - home).norm(), (before.V.row(edge) - home).norm());
   EXPECT_LE(surface_fidelity(grid, box, 0.01).hausdorff, hausdorff_before + 1e-12);
 }
 
