@@ -193,9 +193,10 @@ struct WorstHexRaise {
 };
 
 /// Max-min pattern search on the Free vertices of the hexes below opt.below, worst hex first, and
-/// with `surface` on their OnSurface vertices too (and on their Fixed ones, opt.move_fixed): each tries steps of a quarter down to a 32nd of
-/// its mean edge length along the 6 axis and 8 diagonal directions (an OnSurface vertex to the
-/// surface point closest to the step, at most half its edge length from where the pass found it)
+/// with `surface` on their OnSurface vertices too (and on their Fixed ones, opt.move_fixed): each
+/// tries steps of a quarter down to a 32nd of its mean edge length along the 6 axis and 8 diagonal
+/// directions (an OnSurface or Fixed vertex to the surface point closest to the step, at most half
+/// its edge length from where the pass found it)
 /// and takes the one that raises the least scaled Jacobian of its hexes most, provided that the
 /// sum of their scaled Jacobians does not fall and that none of them at or above opt.below ends
 /// below it (those below may fall, but not below the least, which rises); an OnSurface vertex's

@@ -44,9 +44,9 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     r.volume = volume_of(r.surface);
   } catch (const MeshingError& untwisted) {
     // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
-    // tets around it: kitten), but its volume map can fail where the twisted one's does not
-    // (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted, 2,170 in one cluster; none
-    // with its twisted corners kept): that one is tried before giving up.
+    // tets around it: kitten), but its map can be tangled or its volume map fail where the twisted
+    // one's does not (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted, 2,170 in one
+    // cluster; none with its twisted corners kept): that one is tried before giving up.
     map_opt.untwist = false;
     PolycubeMap twisted;
     try {

@@ -48,7 +48,7 @@ struct HexPipelineOptions {
   double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer
   /// PolycubeMapOptions::max_angle_distortion: a tangled surface map fails fast, before the
-  /// optimization and the volume stage (fertility: exit 3 after about 20 s, not minutes).
+  /// optimization and the volume stage (fertility: exit 3 after 12 s, not minutes).
   double max_angle_distortion = 10;
   VolumeMapOptions volume = lenient_volume(); ///< tetrahedralization and untangling (--untangle-seconds)
   SlidingOptions sliding;  ///< boundary vertices sliding on the surface after untangling (--no-sliding: rounds 0)
