@@ -1,11 +1,13 @@
 #include "cholesky_solver.h"
 
 #include <Eigen/CholmodSupport>
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <vector>
 
 #include "error.h"
+#include "parallel.h"
 
 // OpenBLAS's own thread count (weak: absent with another BLAS, then nothing is set).
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
@@ -45,10 +47,27 @@ struct Supernodal : Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> {
 // 2-core machine: 14.4-19.3 ms in double through CHOLMOD, 8.6-12.9 ms here). Per supernode: its
 // first column, its rows, its values column after column (rows x columns, the triangular diagonal
 // block first).
+//
+// Each supernode's rows of y are gathered into a contiguous block of 4-float rows (Row4, a vector
+// register each) and L is read once, in place, four columns at a time: Eigen's dense kernels, used
+// here before, copied (packed) every block of L before using it, which with three right-hand sides
+// cost more than the products (11% of bunny's whole hex run at 30,000 cells in a profile, 6% in
+// the products). The elimination tree is split below its top chain into two groups of subtrees
+// of about equal size, which run on two threads: the forward solve of each group adds its updates
+// of the top's rows into a buffer of its own, the top then runs alone, and in the backward solve
+// the top runs first, then the two groups together. The split depends on the factor only, so the
+// result does not depend on the thread count. On a 34^3 grid Laplacian (39,304 unknowns) on the
+// 2-core machine of bench/hex.md: 12.3-13.4 ms a solve with Eigen's kernels, 8.1-9.0 in place on
+// one thread, 4.7-4.8 on two.
+typedef float Row4 __attribute__((vector_size(16)));
+
 struct SinglePrecisionFactor {
   std::vector<int> first_column, row_start, rows, perm;
   std::vector<std::size_t> value_start;
   std::vector<float> values;
+  std::vector<int> group[3];  // supernodes ascending: the two groups of subtrees, then the top
+  std::vector<int> top_slot;  // per column: its index among the top's columns, -1 below the top
+  int top_columns = 0, widest = 0;
 
   explicit SinglePrecisionFactor(const cholmod_factor& L) {
     const auto* super = static_cast<const int*>(L.super);
@@ -57,54 +76,148 @@ struct SinglePrecisionFactor {
     const auto* s = static_cast<const int*>(L.s);
     const auto* x = static_cast<const double*>(L.x);
     const auto* p = static_cast<const int*>(L.Perm);
-    const auto nsuper = static_cast<std::size_t>(L.nsuper);
+    const auto nsuper = static_cast<int>(L.nsuper);
     first_column.assign(super, super + nsuper + 1);
     row_start.assign(pi, pi + nsuper + 1);
     value_start.assign(px, px + nsuper + 1);
     rows.assign(s, s + pi[nsuper]);
     values.assign(x, x + px[nsuper]);
     perm.assign(p, p + L.n);
+    split(nsuper);
+  }
+
+  void split(int nsuper) {
+    // The supernodal elimination tree: a supernode's parent holds its first row below its columns.
+    std::vector<int> owner(perm.size()), parent(nsuper, -1);
+    std::vector<std::size_t> work(nsuper, 0);
+    std::vector<std::vector<int>> children(nsuper + 1);  // [nsuper]: the roots
+    for (int sn = 0; sn < nsuper; ++sn)
+      for (int k = first_column[sn]; k < first_column[sn + 1]; ++k) owner[k] = sn;
+    for (int sn = 0; sn < nsuper; ++sn) {  // a parent comes after its children (later columns)
+      const int ncol = first_column[sn + 1] - first_column[sn], nrow = row_start[sn + 1] - row_start[sn];
+      widest = std::max(widest, nrow);
+      work[sn] += value_start[sn + 1] - value_start[sn];
+      if (nrow > ncol) parent[sn] = owner[rows[row_start[sn] + ncol]];
+      children[parent[sn] < 0 ? nsuper : parent[sn]].push_back(sn);
+      if (parent[sn] >= 0) work[parent[sn]] += work[sn];
+    }
+    // Down the chain of single children from the roots: the top; the subtrees below it go to the
+    // lighter group, heaviest first.
+    std::vector<int> label(nsuper, 2);
+    int node = nsuper;
+    while (children[node].size() == 1) node = children[node][0];
+    std::vector<int> below = children[node];
+    std::stable_sort(below.begin(), below.end(), [&](int a, int b) { return work[a] > work[b]; });
+    std::size_t load[2] = {0, 0};
+    for (int root : below) {
+      const int g = load[1] < load[0] ? 1 : 0;
+      load[g] += work[root];
+      label[root] = g;
+    }
+    for (int sn = nsuper; sn-- > 0;)  // parents first
+      if (parent[sn] >= 0 && label[parent[sn]] < 2) label[sn] = label[parent[sn]];
+    top_slot.assign(perm.size(), -1);
+    for (int sn = 0; sn < nsuper; ++sn) {
+      group[label[sn]].push_back(sn);
+      if (label[sn] == 2)
+        for (int k = first_column[sn]; k < first_column[sn + 1]; ++k) top_slot[k] = top_columns++;
+    }
+  }
+
+  // L y = b on supernode sn: its updates of the rows below it go into y, those of the top's rows
+  // into `top` when given. Y: scratch of `widest` rows.
+  void forward(int sn, std::vector<Row4>& y, Row4* Y, Row4* top) const {
+    const int k1 = first_column[sn], ncol = first_column[sn + 1] - k1, nrow = row_start[sn + 1] - row_start[sn];
+    const int* r = rows.data() + row_start[sn];
+    const float* L = values.data() + value_start[sn];
+    for (int i = 0; i < ncol; ++i) Y[i] = y[k1 + i];
+    for (int i = ncol; i < nrow; ++i) Y[i] = Row4{0, 0, 0, 0};
+    // The diagonal block column by column, then the rows below it four columns at a time.
+    for (int j = 0; j < ncol; ++j) {
+      const float* Lj = L + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow);
+      const Row4 p = Y[j] / Lj[j];
+      Y[j] = p;
+      for (int i = j + 1; i < ncol; ++i) Y[i] -= Lj[i] * p;
+    }
+    int j = 0;
+    for (; j + 4 <= ncol; j += 4) {
+      const float* L0 = L + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow);
+      const float *L1 = L0 + nrow, *L2 = L1 + nrow, *L3 = L2 + nrow;
+      const Row4 p0 = Y[j], p1 = Y[j + 1], p2 = Y[j + 2], p3 = Y[j + 3];
+      for (int i = ncol; i < nrow; ++i) Y[i] -= L0[i] * p0 + L1[i] * p1 + L2[i] * p2 + L3[i] * p3;
+    }
+    for (; j < ncol; ++j) {
+      const float* Lj = L + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow);
+      const Row4 p = Y[j];
+      for (int i = ncol; i < nrow; ++i) Y[i] -= Lj[i] * p;
+    }
+    for (int i = 0; i < ncol; ++i) y[k1 + i] = Y[i];
+    for (int i = ncol; i < nrow; ++i) {
+      const int slot = top ? top_slot[r[i]] : -1;
+      if (slot >= 0) top[slot] += Y[i];
+      else y[r[i]] += Y[i];
+    }
+  }
+
+  // L^T x = y on supernode sn (the rows below it final).
+  void backward(int sn, std::vector<Row4>& y, Row4* Y) const {
+    const int k1 = first_column[sn], ncol = first_column[sn + 1] - k1, nrow = row_start[sn + 1] - row_start[sn];
+    const int* r = rows.data() + row_start[sn];
+    const float* L = values.data() + value_start[sn];
+    for (int i = 0; i < nrow; ++i) Y[i] = y[r[i]];
+    // The rows below the diagonal block four columns at a time, then the block column by column.
+    int j = 0;
+    for (; j + 4 <= ncol; j += 4) {
+      const float* L0 = L + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow);
+      const float *L1 = L0 + nrow, *L2 = L1 + nrow, *L3 = L2 + nrow;
+      Row4 s0{0, 0, 0, 0}, s1 = s0, s2 = s0, s3 = s0;
+      for (int i = ncol; i < nrow; ++i) {
+        const Row4 yi = Y[i];
+        s0 += L0[i] * yi, s1 += L1[i] * yi, s2 += L2[i] * yi, s3 += L3[i] * yi;
+      }
+      Y[j] -= s0, Y[j + 1] -= s1, Y[j + 2] -= s2, Y[j + 3] -= s3;
+    }
+    for (; j < ncol; ++j) {
+      const float* Lj = L + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow);
+      Row4 s{0, 0, 0, 0};
+      for (int i = ncol; i < nrow; ++i) s += Lj[i] * Y[i];
+      Y[j] -= s;
+    }
+    for (int jj = ncol - 1; jj >= 0; --jj) {
+      const float* Lj = L + static_cast<std::size_t>(jj) * static_cast<std::size_t>(nrow);
+      Row4 s = Y[jj];
+      for (int i = jj + 1; i < ncol; ++i) s -= Lj[i] * Y[i];
+      Y[jj] = s / Lj[jj];
+    }
+    for (int i = 0; i < ncol; ++i) y[k1 + i] = Y[i];
   }
 
   // L L^T X = P B P^T in place on the n x 3 rows of g (x, y, z of row i at 3i..3i+2).
   void solve(double* g) const {
-    using Block = Eigen::Matrix<float, Eigen::Dynamic, 3>;
-    const auto n = static_cast<Eigen::Index>(perm.size());
-    Block y(n, 3);
-    for (Eigen::Index k = 0; k < n; ++k)
-      for (int c = 0; c < 3; ++c) y(k, c) = static_cast<float>(g[3 * perm[static_cast<std::size_t>(k)] + c]);
-    const std::size_t nsuper = first_column.size() - 1;
-    Block part, update;
-    auto block = [&](std::size_t sn, Eigen::Index& k1, Eigen::Index& ncol, Eigen::Index& nrow) {
-      k1 = first_column[sn];
-      ncol = first_column[sn + 1] - k1;
-      nrow = row_start[sn + 1] - row_start[sn];
-      return Eigen::Map<const Eigen::MatrixXf>(values.data() + value_start[sn], nrow, ncol);
-    };
-    for (std::size_t sn = 0; sn < nsuper; ++sn) {  // L y = b
-      Eigen::Index k1, ncol, nrow;
-      const auto Ls = block(sn, k1, ncol, nrow);
-      part = Ls.topRows(ncol).triangularView<Eigen::Lower>().solve(y.middleRows(k1, ncol));
-      y.middleRows(k1, ncol) = part;
-      if (nrow == ncol) continue;
-      update.noalias() = Ls.bottomRows(nrow - ncol) * part;
-      const int* r = rows.data() + row_start[sn] + ncol;
-      for (Eigen::Index i = 0; i < nrow - ncol; ++i) y.row(r[i]) -= update.row(i);
+    const std::size_t n = perm.size();
+    std::vector<Row4> y(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double* gk = g + 3 * static_cast<std::size_t>(perm[k]);
+      y[k] = Row4{static_cast<float>(gk[0]), static_cast<float>(gk[1]), static_cast<float>(gk[2]), 0.0f};
     }
-    for (std::size_t sn = nsuper; sn-- > 0;) {  // L^T x = y
-      Eigen::Index k1, ncol, nrow;
-      const auto Ls = block(sn, k1, ncol, nrow);
-      part = y.middleRows(k1, ncol);
-      if (nrow > ncol) {
-        const int* r = rows.data() + row_start[sn] + ncol;
-        update.resize(nrow - ncol, 3);
-        for (Eigen::Index i = 0; i < nrow - ncol; ++i) update.row(i) = y.row(r[i]);
-        part.noalias() -= Ls.bottomRows(nrow - ncol).transpose() * update;
-      }
-      y.middleRows(k1, ncol) = Ls.topRows(ncol).triangularView<Eigen::Lower>().transpose().solve(part);
+    std::vector<Row4> scratch[2] = {std::vector<Row4>(static_cast<std::size_t>(widest)),
+                                    std::vector<Row4>(static_cast<std::size_t>(widest))};
+    std::vector<Row4> top[2] = {std::vector<Row4>(static_cast<std::size_t>(top_columns), Row4{0, 0, 0, 0}),
+                                std::vector<Row4>(static_cast<std::size_t>(top_columns), Row4{0, 0, 0, 0})};
+    parallel_blocks(2, [&](long b) {
+      for (int sn : group[b]) forward(sn, y, scratch[b].data(), top[b].data());
+    });
+    for (std::size_t k = 0; k < n; ++k)
+      if (top_slot[k] >= 0) y[k] += top[0][top_slot[k]] + top[1][top_slot[k]];
+    for (int sn : group[2]) forward(sn, y, scratch[0].data(), nullptr);
+    for (auto it = group[2].rbegin(); it != group[2].rend(); ++it) backward(*it, y, scratch[0].data());
+    parallel_blocks(2, [&](long b) {
+      for (auto it = group[b].rbegin(); it != group[b].rend(); ++it) backward(*it, y, scratch[b].data());
+    });
+    for (std::size_t k = 0; k < n; ++k) {
+      double* gk = g + 3 * static_cast<std::size_t>(perm[k]);
+      for (int c = 0; c < 3; ++c) gk[c] = y[k][c];
     }
-    for (Eigen::Index k = 0; k < n; ++k)
-      for (int c = 0; c < 3; ++c) g[3 * perm[static_cast<std::size_t>(k)] + c] = y(k, c);
   }
 };
 

@@ -26,7 +26,8 @@ class CholeskySolver {
   /// solve_interleaved() for preconditioning, where an approximate solve will do: with a
   /// supernodal factor, in single precision (a copy of the factor in floats, made by the first
   /// call: half the bytes that a solve streams; relative residual on a 32^3 grid
-  /// Laplacian: 2.6e-5), exact below the supernodal order.
+  /// Laplacian: 2.6e-5), on two threads (two groups of subtrees of the elimination tree; the bits
+  /// do not depend on the thread count), exact below the supernodal order.
   /// @throws SolverError if g.size() != 3 * size()
   void precondition_interleaved(Eigen::VectorXd& g) const;
 

@@ -27,6 +27,24 @@ Eigen::SparseMatrix<double> grid_laplacian(int k) {
   return A;
 }
 
+// 3D grid Laplacian (7 points) plus a small diagonal shift, n = k^3: its supernodes range from
+// one column to the separators of k^2 columns.
+Eigen::SparseMatrix<double> grid_laplacian_3d(int k) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [k](int i, int j, int l) { return (i * k + j) * k + l; };
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      for (int l = 0; l < k; ++l) {
+        const int a = id(i, j, l);
+        t.emplace_back(a, a, 6.01);
+        for (const int b : {i + 1 < k ? id(i + 1, j, l) : -1, j + 1 < k ? id(i, j + 1, l) : -1, l + 1 < k ? id(i, j, l + 1) : -1})
+          if (b >= 0) t.emplace_back(a, b, -1), t.emplace_back(b, a, -1);
+      }
+  Eigen::SparseMatrix<double> A(k * k * k, k * k * k);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
 TEST(CholeskySolver, SolvesSeveralRightHandSidesWithOneFactorization) {
   const auto A = grid_laplacian(60);
   const long before = CholeskySolver::factorization_count();
@@ -58,8 +76,10 @@ TEST(CholeskySolver, InterleavedSolveMatchesTheColumnSolve) {
 // The preconditioner's solve: in single precision from the supernodal order on (a residual of
 // float round-off, no second factorization), the exact solve below it.
 TEST(CholeskySolver, PreconditioningSolvesInSinglePrecisionFromTheSupernodalOrder) {
-  for (int k : {20, 150}) {  // 400 and 22,500 unknowns
-    const auto A = grid_laplacian(k);
+  // 400, 22,500 and 21,952 unknowns (the last on two threads, in two groups of subtrees of the
+  // elimination tree)
+  for (int k : {20, 150, 28}) {
+    const auto A = k == 28 ? grid_laplacian_3d(k) : grid_laplacian(k);
     const CholeskySolver solver(A);
     const long factorized = CholeskySolver::factorization_count();
     const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
@@ -67,9 +87,12 @@ TEST(CholeskySolver, PreconditioningSolvesInSinglePrecisionFromTheSupernodalOrde
     for (Eigen::Index i = 0; i < A.rows(); ++i) g.segment<3>(3 * i) = B.row(i).transpose();
     exact = g;
     solver.solve_interleaved(exact);
+    Eigen::VectorXd first;
     for (int call = 0; call < 2; ++call) {  // the first call makes the copy, the second uses it
       Eigen::VectorXd x = g;
       solver.precondition_interleaved(x);
+      if (call == 0) first = x;
+      else EXPECT_TRUE(x == first) << "the same bits on every call, whatever the threads do";
       Eigen::MatrixXd X(A.rows(), 3);
       for (Eigen::Index i = 0; i < A.rows(); ++i) X.row(i) = x.segment<3>(3 * i).transpose();
       const double residual = (A * X - B).norm() / B.norm();
