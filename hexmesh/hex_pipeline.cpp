@@ -178,6 +178,11 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // at cubes, kept no region on bunny or fandisk, the two meshes where it happens.)
   UntangleOptions hex_untangle = opt.volume.untangle;
   hex_untangle.max_fold_free_outer = 0;  // the volume map's cap; the hexes stop on the rules below
+  // Nor its cap on the folded outer iterations, measured on the volume map only: the hexes'
+  // untanglings also shape them, and where they did less of it the mean fell (the follow-up
+  // untanglings below restricted to 4 rings around what moved, tried: at 10,000 cells the mean fell
+  // on 8 of the 11 meshes of bench/hex.md, rockerarm 0.851 -> 0.832).
+  hex_untangle.max_inner_folded = 0;
   // Corners locked by surface vertices are left to smooth(), release_inverted() and the sliding:
   // stop at the first outer iteration that does not lower their count. Against 3 such iterations,
   // at 10,000 cells with sliding, the quality of the 9 meshes that mesh is the same within the

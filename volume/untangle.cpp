@@ -183,6 +183,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const BarrierReference& ref, const
         return E;
       };
       const double E_prev = barrier_energy(T, ref, X, eps, opt.lambda, nullptr, nullptr);
+      lbfgs.max_iterations = opt.max_inner_folded > 0 && last_inverted > 0 ? opt.max_inner_folded : opt.max_inner;
       const LbfgsResult r = minimize_lbfgs(objective, x, lbfgs, precondition);
       x = r.x;
       scatter(x);

@@ -18,6 +18,11 @@ enum class ReferenceShape {
 struct UntangleOptions {
   int max_outer = 100;          ///< outer iterations (each one eps update) at most
   int max_inner = 200;          ///< L-BFGS iterations per outer iteration at most
+  /// > 0: at most this many in an outer iteration that starts with tets inverted (max_inner once
+  /// one ended fold-free): while eps still shrinks from outer iteration to outer iteration, the
+  /// inverted count after each follows eps, not the L-BFGS iterations spent at it (see
+  /// VolumeMapOptions::untangle).
+  int max_inner_folded = 0;
   double lambda = 0.5;          ///< weight of the volume term against the shape term
   /// Regular by default: Input makes sliver input tets (TetGen without quality bound, presplit
   /// halves) ill-conditioned references; on such a ball mapped onto a cube Input stalled with 4 of

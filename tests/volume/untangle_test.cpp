@@ -185,6 +185,31 @@ TEST(Untangle, StopsAfterTheGivenNumberOfFoldFreeOuterIterations) {
   expect_fixed_rows_identical(third.image, image, fixed);
 }
 
+// max_inner_folded caps the L-BFGS iterations of the outer iterations that start with tets
+// inverted; those that start fold-free run up to max_inner.
+TEST(Untangle, FoldedOuterIterationsTakeAtMostMaxInnerFolded) {
+  const auto [m, fixed, image] = scrambled_grid();
+  UntangleOptions opt;
+  opt.max_inner = 60;
+  opt.max_inner_folded = 7;
+  opt.energy_tolerance = 0;
+  opt.max_outer = 1;
+  const UntangleResult one = untangle(m, image, fixed, opt);  // starts folded
+  ASSERT_GT(one.inverted_after, 0);
+  EXPECT_LE(one.inner_iterations, 7);
+  opt.max_outer = 200;
+  opt.max_fold_free_outer = 1;
+  const UntangleResult folded = untangle(m, image, fixed, opt);
+  ASSERT_EQ(folded.inverted_after, 0);
+  EXPECT_LE(folded.inner_iterations, 7 * folded.iterations);
+  // From the fold-free result: its outer iterations are not capped at 7.
+  opt.max_outer = 1;
+  const UntangleResult polish = untangle(m, folded.image, fixed, opt);
+  EXPECT_EQ(polish.inverted_after, 0);
+  EXPECT_GT(polish.inner_iterations, 7);
+  EXPECT_LE(polish.inner_iterations, 60);
+}
+
 // With few L-BFGS steps per outer iteration the count of inverted tets creeps down; an outer
 // iteration that lowers it by less than min_outer_progress of the fewest so far counts as stalled,
 // and the iterate with the fewest is the one returned.
