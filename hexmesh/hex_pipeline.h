@@ -26,14 +26,14 @@ namespace polyhex {
 /// 2,325). On the 11 meshes of bench/hex.md at 10,000 cells no untangling of the volume map or
 /// after quantizing ran more than 4 (goathead's whole one; bunny's 3 and 3, rockerarm's 3, all
 /// others 2 or fewer): none of their hexes changes.
-/// Its outer iterations that start with tets inverted take at most 100 L-BFGS iterations
-/// (UntangleOptions::max_inner_folded; 200 once fold-free): armadillo's whole untangling at 200
-/// and at 100 ends the same outer iterations with 49,960 / 48,563, 30,157 / 30,076 ... 1 / 1 tets
-/// inverted and is fold-free after the 9th, in 40.5 s against 15.8 s. Over three copies of the
-/// surface moved by round-off (bench/spread.sh, 10,000 cells; least / median / largest) the hexes
-/// stay within the spread: rockerarm min 0.050 / 0.066 / 0.159 -> 0.084 / 0.130 / 0.150, mean
-/// 0.816 / 0.823 / 0.851 -> 0.810 / 0.824 / 0.829, 71 -> 58 s; horse mean 0.845 / 0.883 / 0.904 ->
-/// 0.863 / 0.889 / 0.895, Hausdorff 0.0899 in all three -> 0.0899 / 0.0899 / 0.0956.
+/// Where the local untangling fails, the whole one's outer iterations that start with tets
+/// inverted take at most 100 L-BFGS iterations (UntangleOptions::max_inner_folded; 200 once
+/// fold-free; untangle_near_first()): armadillo's whole untangling at 200 and at 100 ends the same
+/// outer iterations with 49,960 / 48,563, 30,157 / 30,076 ... 1 / 1 tets inverted and is fold-free
+/// after the 9th, in 40.5 s against 15.8 s. Over three copies of horse's surface moved by round-off
+/// (bench/spread.sh, 10,000 cells; least / median / largest) its hexes stay within the spread: mean
+/// 0.845 / 0.883 / 0.904 -> 0.863 / 0.889 / 0.895, Hausdorff 0.0899 in all three -> 0.0899 /
+/// 0.0899 / 0.0956.
 inline VolumeMapOptions lenient_volume() {
   VolumeMapOptions v;
   v.max_inverted_fraction = 1e-3;

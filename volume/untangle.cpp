@@ -312,6 +312,10 @@ UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& 
   // `image`, so its result does not depend on when the local one gave up.
   UntangleOptions local = opt;
   if (!(local.max_energy_growth > 0)) local.max_energy_growth = 1.25;
+  // The cap on folded outer iterations is the whole untangling's: a local one that succeeds is
+  // short anyway, and capped it gave spot's hexes at 20,000 cells min 0.219 / 0.295 / 0.302 over
+  // three copies moved by round-off (bench/spread.sh) against 0.300 / 0.301 / 0.305.
+  local.max_inner_folded = 0;
   const UntangleResult near = untangle_near_inverted(mesh, image, is_fixed, rings, local);
   if (near.inverted_after == 0) return near;
   // From the start, not from the local result: armadillo's volume map (380,179 tets, 15,030

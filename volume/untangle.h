@@ -129,9 +129,9 @@ UntangleResult untangle(const TetMesh& mesh, const Eigen::MatrixX3d& image, cons
 /// @throws as untangle()
 UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3d& image,
                                       const std::vector<char>& is_fixed, int rings, const UntangleOptions& opt = {});
-/// untangle_near_inverted(); where tets stay inverted, untangle() of the whole mesh from `image`
-/// instead, with `precondition` (as untangle()'s); iterations of both summed. rings <= 0:
-/// untangle() alone. The local attempt gives up once its E passes 1.25 times its first value with
+/// untangle_near_inverted() (without opt.max_inner_folded); where tets stay inverted, untangle()
+/// of the whole mesh from `image` instead, with `precondition` (as untangle()'s); iterations of
+/// both summed. rings <= 0: untangle() alone. The local attempt gives up once its E passes 1.25 times its first value with
 /// tets inverted, unless opt.max_energy_growth sets another bound; the result does not depend on
 /// when it gives up, only the time does.
 UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,

@@ -145,11 +145,25 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
   t0 = Clock::now();
   const int before = count_inverted(map.tets, map.image);
   if (before > 0) {
-    const UntangleResult u =
+    UntangleResult u =
         untangle_near_first(map.tets, map.image, is_fixed, opt.local_rings, opt.untangle, map.harmonic->preconditioner());
-    map.image = u.image;
     map.untangle_iterations = u.iterations;
     map.untangle_inner_iterations = u.inner_iterations;
+    // With the folded outer iterations capped, an untangling can end where L-BFGS finds no step
+    // any more (volmap of rockerarm onto its twisted polycube with a cap of 100: 3,753 -> 2,641
+    // inverted after the first outer iteration, then 0 or 1 steps in each of the next 8; 0 left
+    // uncapped): where more tets stay inverted than the refinement below takes on, the whole
+    // untangling runs again from the harmonic map without the cap, as it did before there was one
+    // (the local attempt, never capped, failed already).
+    if (opt.untangle.max_inner_folded > 0 && u.inverted_after > opt.max_refine_inverted) {
+      UntangleOptions uncapped = opt.untangle;
+      uncapped.max_inner_folded = 0;
+      UntangleResult again = untangle(map.tets, map.image, is_fixed, uncapped, map.harmonic->preconditioner());
+      map.untangle_iterations += again.iterations;
+      map.untangle_inner_iterations += again.inner_iterations;
+      if (again.inverted_after < u.inverted_after) u = std::move(again);
+    }
+    map.image = u.image;
   }
   map.seconds_untangle = seconds_since(t0);
   map.inverted_before = before;

@@ -38,7 +38,8 @@ struct VolumeMapOptions {
   /// No refinement where more tets than this stay inverted: it frees tets that fixed vertices lock
   /// (fandisk's 1 in its hex run, kitten's 7 -> 2 before its polycube was untwisted), not a map
   /// folded over a region (rockerarm's untwisted polycube: 3,748 tets; Max-Planck's 310 became
-  /// 2,029 inverted halves), where its rounds only cost time (two whole untanglings).
+  /// 2,029 inverted halves), where its rounds only cost time (two whole untanglings). Beyond it
+  /// too, an untangling with UntangleOptions::max_inner_folded runs again without the cap.
   int max_refine_inverted = 64;
 };
 

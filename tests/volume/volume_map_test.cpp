@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/cholesky_solver.h"
 #include "core/error.h"
 #include "io/surface_io.h"
@@ -49,6 +51,40 @@ TEST(VolumeMap, BallOntoCubeHasNoInvertedTetAndExactBoundary) {
   // Interior images inside the cube.
   EXPECT_LE(m.image.cwiseAbs().maxCoeff(), 1.0);
   EXPECT_GE(m.seconds_factorize_and_solve, m.seconds_factorize);
+}
+
+// An untangling whose folded outer iterations are capped (here at 1 L-BFGS iteration) and that
+// leaves more tets inverted than the refinement takes on (here 0) runs again without the cap: the
+// map is then the uncapped one, bit for bit.
+TEST(VolumeMap, ACappedUntanglingThatFailsRunsAgainUncapped) {
+  // The sphere onto the cube twisted about z by 1.5 pi from bottom to top (a bijective boundary
+  // image): its harmonic map folds.
+  const TriMesh sphere = test::sphere_surface(3);
+  Eigen::MatrixX3d cube = onto_cube(sphere.V, 1);
+  for (Eigen::Index v = 0; v < cube.rows(); ++v) {
+    const double a = 0.75 * 3.14159265358979323846 * cube(v, 2), x = cube(v, 0), y = cube(v, 1);
+    cube(v, 0) = std::cos(a) * x - std::sin(a) * y;
+    cube(v, 1) = std::sin(a) * x + std::cos(a) * y;
+  }
+  VolumeMapOptions uncapped;
+  uncapped.local_rings = 0;
+  uncapped.max_refine_rounds = 0;
+  uncapped.max_refine_inverted = 0;
+  uncapped.max_inverted_fraction = 1;
+  uncapped.untangle.max_outer = 30;
+  const VolumeMap whole = map_volume(sphere, cube, uncapped);
+  ASSERT_GT(whole.inverted_before, 0);
+  ASSERT_EQ(whole.inverted_after, 0);
+  VolumeMapOptions capped = uncapped;
+  capped.untangle.max_inner_folded = 1;
+  capped.max_refine_inverted = 1 << 30;  // no second run
+  const VolumeMap alone = map_volume(sphere, cube, capped);
+  ASSERT_GT(alone.inverted_after, 0) << "the cap alone leaves tets inverted";
+  capped.max_refine_inverted = 0;
+  const VolumeMap again = map_volume(sphere, cube, capped);
+  EXPECT_EQ(again.inverted_after, 0);
+  EXPECT_TRUE(again.image == whole.image);
+  EXPECT_EQ(again.untangle_inner_iterations, alone.untangle_inner_iterations + whole.untangle_inner_iterations);
 }
 
 TEST(VolumeMap, AffineBoundaryValuesGiveTheAffineMap) {
