@@ -20,8 +20,8 @@ struct UntangleOptions {
   int max_inner = 200;          ///< L-BFGS iterations per outer iteration at most
   /// > 0: at most this many in an outer iteration that starts with tets inverted (max_inner once
   /// one ended fold-free): while eps still shrinks from outer iteration to outer iteration, the
-  /// inverted count after each follows eps, not the L-BFGS iterations spent at it (see
-  /// VolumeMapOptions::untangle).
+  /// inverted count after each follows eps, not the L-BFGS iterations spent at it (armadillo's
+  /// volume map: lenient_volume() in hexmesh/hex_pipeline.h).
   int max_inner_folded = 0;
   double lambda = 0.5;          ///< weight of the volume term against the shape term
   /// Regular by default: Input makes sliver input tets (TetGen without quality bound, presplit
@@ -131,9 +131,9 @@ UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3
                                       const std::vector<char>& is_fixed, int rings, const UntangleOptions& opt = {});
 /// untangle_near_inverted() (without opt.max_inner_folded); where tets stay inverted, untangle()
 /// of the whole mesh from `image` instead, with `precondition` (as untangle()'s); iterations of
-/// both summed. rings <= 0: untangle() alone. The local attempt gives up once its E passes 1.25 times its first value with
-/// tets inverted, unless opt.max_energy_growth sets another bound; the result does not depend on
-/// when it gives up, only the time does.
+/// both summed. rings <= 0: untangle() alone. The local attempt gives up once its E passes 1.25
+/// times its first value with tets inverted, unless opt.max_energy_growth sets another bound;
+/// the result does not depend on when it gives up, only the time does.
 UntangleResult untangle_near_first(const TetMesh& mesh, const Eigen::MatrixX3d& image, const std::vector<char>& is_fixed,
                                    int rings, const UntangleOptions& opt, const Preconditioner& precondition);
 
