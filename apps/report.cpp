@@ -127,7 +127,7 @@ nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
           {"staircase_moves", m.seed.staircase_moves}, {"planes_removed", m.seed.planes_removed},
           {"volume_error", m.seed.volume_error},
           {"frame", m.seed.frame.R.isIdentity() ? "input axes" : "principal axes"},
-          {"seeds_tried", m.seeds_tried}, {"untwisted", m.untwisted}, {"seed_candidates", candidates}, {"rejected_seeds", m.rejected_seeds}};
+          {"seeds_tried", m.seeds_tried}, {"untwisted", m.untwisted}, {"surface_subdivisions", m.surface_subdivisions}, {"seed_candidates", candidates}, {"rejected_seeds", m.rejected_seeds}};
 }
 
 nlohmann::json surface_map_json(const PolycubeMap& m, int input_vertices) {

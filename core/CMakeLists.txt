@@ -1,5 +1,6 @@
 add_library(polyhex_core
   mesh.cpp
+  subdivision.cpp
   topology.cpp
   exact_geometry.cpp
   cholesky_solver.cpp

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/subdivision.h"
 
 namespace polyhex {
 namespace {
@@ -46,12 +47,12 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     Distortion distortion;
     bool over_budget = false;
   };
-  auto trial = [&](PolycubeSeed seed) {
+  auto trial = [&](PolycubeSeed seed, const TriMesh& traced_on) {
     Trial tr;
     tr.seed = std::move(seed);
     tr.over_budget = tr.seed.domain.V.rows() > opt.corner_budget;
     auto t0 = std::chrono::steady_clock::now();
-    tr.layout = trace_layout(field.local, tr.seed.domain);
+    tr.layout = trace_layout(traced_on, tr.seed.domain);
     out.seconds_layout += seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     tr.maps = map_patches(tr.layout, tr.seed.domain);
@@ -96,7 +97,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     }
     const int cells = seed.cells;
     try {
-      best = trial(std::move(seed));
+      best = trial(std::move(seed), field.local);
       break;
     } catch (const MeshingError& e) {
       out.rejected_seeds.push_back("grid of " + std::to_string(cells) + " cells: " + e.what());
@@ -138,7 +139,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
       const std::pair<int, double> key{seed.cells, seed.dilation};
       if (std::find(seen.begin(), seen.end(), key) != seen.end()) return;
       seen.push_back(key);
-      Trial tr = trial(std::move(seed));
+      Trial tr = trial(std::move(seed), field.local);
       candidates.push_back(describe(tr));
       into.push_back(std::move(tr));
     } catch (const MeshingError& e) {
@@ -193,13 +194,43 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     }
     if (challenger) best = std::move(challenger);
   }
+  // A tangled first map: where the surface has few triangles per corner the paths find no room
+  // and wind around each other. The chosen polycube is traced again on the surface refined to at
+  // least kTrianglesPerCorner triangles per corner (at least once), which keeps its geometry
+  // exactly. Fertility (9,000 triangles, genus 4) at --corners 1500 (1,424 corners, its voxel
+  // polycube as it is): angle / area distortion 53.6 / 2.54 -> 2.58 / 1.39 refined once, 1.81 /
+  // 1.19 twice. At 164 corners (its polycube simplified) 134.8 -> 119.8 once, 110.1 twice: its
+  // simplified polycube strays too far from the surface (its corners up to 19% of the diagonal).
+  const TriMesh* traced_on = &field.local;
+  TriMesh refined;
+  if (best->distortion.angle > opt.retrace_angle_distortion) {
+    const auto t0 = std::chrono::steady_clock::now();
+    refined = field.local;
+    int levels = 0;
+    do {
+      refined = midpoint_subdivision(refined);
+      ++levels;
+    } while (refined.F.rows() < kTrianglesPerCorner * best->seed.domain.V.rows() && levels < 3);
+    try {
+      Trial tr = trial(best->seed, refined);
+      if (tr.distortion.angle < best->distortion.angle) {
+        best = std::move(tr);
+        traced_on = &refined;
+        out.surface_subdivisions = levels;
+      }
+    } catch (const MeshingError& e) {
+      out.rejected_seeds.push_back("grid of " + std::to_string(best->seed.cells) + " cells on the surface refined " +
+                                   std::to_string(levels) + " times: " + e.what());
+    }
+    out.seconds_retrace = seconds_since(t0);
+  }
   for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells && c.dilation == best->seed.dilation;
   out.seed_candidates = std::move(candidates);
   out.seed = std::move(best->seed);
   out.layout = std::move(best->layout);
   PolycubeDomain domain = out.seed.domain;
   PatchMapResult maps = std::move(best->maps);
-  const TriMesh& local = field.local;
+  const TriMesh& local = *traced_on;
   const Frame& frame = out.seed.frame;
 
   // Output coordinates: the domain keeps the input's centre and scale but stays axis-aligned, so

@@ -15,6 +15,10 @@
 
 namespace polyhex {
 
+/// Triangles per corner of the refined surface a tangled first map is traced again on
+/// (PolycubeMapOptions::retrace_angle_distortion).
+inline constexpr int kTrianglesPerCorner = 25;
+
 struct PolycubeMapOptions {
   int corner_budget = 60;  ///< --corners
   bool exceed_budget = false;  ///< PolycubeSeedOptions::exceed_budget
@@ -53,6 +57,11 @@ struct PolycubeMapOptions {
   /// at 164 corners: 134.8, its 4,494 vertices split to 381,529). The valid maps of
   /// bench/polycube.md and bench/holdout.md stay below 6. Infinity: every map is optimized.
   double max_angle_distortion = std::numeric_limits<double>::infinity();
+  /// A first map with a higher angle distortion is traced again on the surface split into at
+  /// least kTrianglesPerCorner triangles per corner (midpoint_subdivision, at least once, at most
+  /// 3 times), which replaces it where its angle distortion is lower (PolycubeMap::
+  /// surface_subdivisions). Valid maps stay below 6 (max_angle_distortion).
+  double retrace_angle_distortion = 10;
   CornerOptimizationOptions corners;
 };
 
@@ -79,6 +88,10 @@ struct PolycubeMap {
   Distortion distortion;   ///< of the final map, per CONTRACT.md
   Distortion initial;      ///< of the map before the optimization (per-triangle values left empty)
   bool tangled = false;    ///< initial.angle exceeds PolycubeMapOptions::max_angle_distortion: not optimized
+  /// > 0: the first map was tangled and the layout was traced again on the surface refined this
+  /// many times (PolycubeMapOptions::retrace_angle_distortion); its mesh is the refined one's.
+  int surface_subdivisions = 0;
+  double seconds_retrace = 0;  ///< refining, tracing and mapping it again (kept or not)
   int flipped = 0;         ///< triangles whose image faces against its facet's axis
   int degenerate = 0;      ///< triangles whose image area is (numerically) zero
   // Algorithm 1

@@ -18,7 +18,7 @@ function(polyhex_test name)
 endfunction()
 
 polyhex_test(core_tests
-  SOURCES core/mesh_test.cpp core/topology_test.cpp core/cholesky_solver_test.cpp core/exact_geometry_test.cpp
+  SOURCES core/mesh_test.cpp core/subdivision_test.cpp core/topology_test.cpp core/cholesky_solver_test.cpp core/exact_geometry_test.cpp
   LIBS polyhex::core)
 polyhex_test(io_tests
   SOURCES io/surface_io_test.cpp io/bad_input_test.cpp io/volume_io_test.cpp io/surface_validation_test.cpp

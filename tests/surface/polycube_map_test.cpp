@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <random>
 
 #include "core/axis.h"
@@ -338,6 +339,43 @@ TEST(PolycubeMap, AFirstMapAboveTheAngleBoundIsNotOptimizedAndMarkedTangled) {
   EXPECT_EQ(bound.distortion.angle, bound.initial.angle);
   opt.max_angle_distortion = 1.001 * free.initial.angle;
   EXPECT_FALSE(polycube_map(s, 0, opt).tangled);
+}
+
+// Fertility's voxel polycube as it is (1,424 corners on 9,000 triangles): the paths find no room
+// on the input surface and wind around each other; traced again on the surface refined once, the
+// map is valid and far less distorted (measured: angle distortion 53.6 -> 2.58), its surface the
+// input's (the input vertices first and unmoved, every vertex added on an input triangle).
+TEST(PolycubeMap, ATangledFirstMapIsTracedAgainOnTheRefinedSurface) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("fertility.off"));
+  PolycubeMapOptions opt = initial_map(1500);
+  opt.retrace_angle_distortion = std::numeric_limits<double>::infinity();
+  const PolycubeMap coarse = polycube_map(s, 4, opt);
+  EXPECT_EQ(coarse.surface_subdivisions, 0);
+  EXPECT_GT(coarse.initial.angle, 10);
+  opt.retrace_angle_distortion = PolycubeMapOptions{}.retrace_angle_distortion;
+  const PolycubeMap m = polycube_map(s, 4, opt);
+  expect_valid_map("fertility at 1500", s, m);
+  EXPECT_EQ(m.seed.domain.V.rows(), coarse.seed.domain.V.rows()) << "the same polycube";
+  EXPECT_EQ(m.surface_subdivisions, 1);
+  EXPECT_GE(m.surface.F.rows(), 4 * s.F.rows());
+  EXPECT_LT(m.initial.angle, 5);
+  EXPECT_LT(m.initial.area, 2);
+  EXPECT_FALSE(m.tangled);
+  // Every vertex on the input surface: its distance to the closest input triangle.
+  const double diag = bounding_box_diagonal(s.V);
+  double farthest = 0;
+  for (Eigen::Index v = s.V.rows(); v < m.surface.V.rows(); v += 97) {
+    const Eigen::Vector3d p = m.surface.V.row(v).transpose();
+    double best = std::numeric_limits<double>::infinity();
+    for (Eigen::Index t = 0; t < s.F.rows(); ++t) {
+      const Eigen::Vector3d a = s.V.row(s.F(t, 0)), b = s.V.row(s.F(t, 1)), c = s.V.row(s.F(t, 2));
+      const Eigen::Vector3d w = closest_barycentric(p, a, b, c);
+      best = std::min(best, (w[0] * a + w[1] * b + w[2] * c - p).norm());
+    }
+    farthest = std::max(farthest, best);
+  }
+  EXPECT_LT(farthest, 1e-9 * diag);
 }
 
 TEST(PolycubeMap, OptimizationLowersEnergyAndDistortionAndKeepsTheMapValid) {
