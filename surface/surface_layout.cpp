@@ -214,10 +214,27 @@ class EdgeValues {
   std::vector<std::vector<std::pair<int, int>>> at_;
 };
 
+// Paths that split more edges than this many per vertex of the surface and corner wind around
+// each other; the layout is given up before it takes the memory (fertility at --corners 1000, 990
+// corners on 4,494 vertices: out of memory at 6.6 GB; tangled layouts split up to 84 per vertex,
+// fertility's at 164 corners; valid ones below 2).
+constexpr int kMaxSplitsPerVertex = 100;
+
+// Thrown when the paths split more than kMaxSplitsPerVertex: another tracing order does no better.
+struct LayoutOverflow : MeshingError {
+  using MeshingError::MeshingError;
+};
+
 class Tracer {
  public:
   Tracer(const TriMesh& surface, const PolycubeDomain& d, unsigned seed, bool check_cuts)
-      : m_(surface), d_(d), seed_(seed), check_cuts_(check_cuts && d.genus > 0) {}
+      : m_(surface),
+        d_(d),
+        input_vertices_(static_cast<int>(surface.V.rows())),
+        max_splits_(static_cast<int>(std::min<Eigen::Index>(kMaxSplitsPerVertex * (surface.V.rows() + d.V.rows()),
+                                                             std::numeric_limits<int>::max()))),
+        seed_(seed),
+        check_cuts_(check_cuts && d.genus > 0) {}
 
   SurfaceLayout run() {
     insert_corners();
@@ -481,6 +498,10 @@ class Tracer {
   }
 
   void split_free(int a, int b) {
+    if (split_edges_ >= max_splits_)
+      throw LayoutOverflow("surface layout: the paths split " + std::to_string(split_edges_) +
+                           " edges of a surface of " + std::to_string(input_vertices_) + " vertices for " +
+                           std::to_string(d_.V.rows()) + " corners: they wind around each other");
     m_.split_edge(a, b);
     blocked_.push_back(0);
     corner_of_.push_back(-1);
@@ -790,6 +811,7 @@ class Tracer {
   std::vector<int> prev_, reached_, ring_;
   std::vector<char> target_;  // shortest(): 0 but during a search
   int split_edges_ = 0, split_faces_ = 0;
+  int input_vertices_ = 0, max_splits_ = 0;
   Eigen::Index traced_ = 0;  // edges traced so far
   unsigned seed_;
   bool check_cuts_;
@@ -809,6 +831,8 @@ SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain,
   for (int a = 0; a < (domain.genus > 0 ? 2 : 1) * orders; ++a) {
     try {
       return Tracer(surface, domain, static_cast<unsigned>(a % orders), a >= orders).run();
+    } catch (const LayoutOverflow&) {
+      throw;
     } catch (const MeshingError& e) {
       if (first_error.empty()) first_error = e.what();
     }

@@ -27,7 +27,9 @@ struct SurfaceLayout {
 /// edges); a path that does not is replaced by one avoiding it, or its edge waits for later.
 /// Without the check the livesu2015 dragon (genus 1) failed at 50, 60 and 80 corners and
 /// fertility (genus 4) at 234.
-/// @throws MeshingError if a path cannot be traced or the layout does not match the domain.
+/// @throws MeshingError if a path cannot be traced or the layout does not match the domain, or at
+///         once (no other order tried) when the paths split more than 100 edges per vertex and
+///         corner: they wind around each other (fertility at 1,000 corners ran out of memory).
 SurfaceLayout trace_layout(const TriMesh& surface, const PolycubeDomain& domain, int attempts = 8);
 
 }  // namespace polyhex

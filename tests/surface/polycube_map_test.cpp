@@ -378,6 +378,20 @@ TEST(PolycubeMap, ATangledFirstMapIsTracedAgainOnTheRefinedSurface) {
   EXPECT_LT(farthest, 1e-9 * diag);
 }
 
+// Fertility at 1,000 corners (990 from its 26-cell grid, simplified): its paths split edge after
+// edge; the layout is given up at 100 splits per vertex and corner (it ran out of memory at 6.6
+// GB before), with an error that says why, for every grid tried.
+TEST(PolycubeMap, PathsThatSplitWithoutEndAreGivenUp) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("fertility.off"));
+  try {
+    polycube_map(s, 4, initial_map(1000));
+    FAIL() << "fertility at 1000 corners mapped";
+  } catch (const MeshingError& e) {
+    EXPECT_NE(std::string(e.what()).find("they wind around each other"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PolycubeMap, OptimizationLowersEnergyAndDistortionAndKeepsTheMapValid) {
   POLYHEX_REQUIRE_SHARED();
   for (const auto& [name, budget] : {std::pair{"max-planck.obj", 8}, std::pair{"spot.obj", 20}}) {
