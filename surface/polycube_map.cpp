@@ -204,7 +204,6 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   const TriMesh* traced_on = &field.local;
   TriMesh refined;
   if (best->distortion.angle > opt.retrace_angle_distortion) {
-    const auto t0 = std::chrono::steady_clock::now();
     refined = field.local;
     int levels = 0;
     do {
@@ -222,7 +221,6 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
       out.rejected_seeds.push_back("grid of " + std::to_string(best->seed.cells) + " cells on the surface refined " +
                                    std::to_string(levels) + " times: " + e.what());
     }
-    out.seconds_retrace = seconds_since(t0);
   }
   for (SeedCandidate& c : candidates) c.chosen = c.cells == best->seed.cells && c.dilation == best->seed.dilation;
   out.seed_candidates = std::move(candidates);

@@ -90,8 +90,8 @@ struct PolycubeMap {
   bool tangled = false;    ///< initial.angle exceeds PolycubeMapOptions::max_angle_distortion: not optimized
   /// > 0: the first map was tangled and the layout was traced again on the surface refined this
   /// many times (PolycubeMapOptions::retrace_angle_distortion); its mesh is the refined one's.
+  /// The second tracing and mapping count in seconds_layout and seconds_map, kept or not.
   int surface_subdivisions = 0;
-  double seconds_retrace = 0;  ///< refining, tracing and mapping it again (kept or not)
   int flipped = 0;         ///< triangles whose image faces against its facet's axis
   int degenerate = 0;      ///< triangles whose image area is (numerically) zero
   // Algorithm 1
