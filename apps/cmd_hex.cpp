@@ -111,7 +111,23 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
-            const HexPipelineResult r = hex_pipeline(in.surface, in.report.genus[0], opt);
+            // With --keep, each surface map is written as soon as it is chosen: a run that fails
+            // in a later stage (or on a tangled map) leaves it to see in ParaView.
+            bool kept = false;
+            if (!args->keep.empty())
+              opt.on_surface_map = [&](const PolycubeMap& m) {
+                ensure_directory(args->keep);
+                write_surface_stage(args->keep, m);
+                kept = true;
+              };
+            HexPipelineResult r;
+            try {
+              r = hex_pipeline(in.surface, in.report.genus[0], opt);
+            } catch (const MeshingError& e) {
+              if (!kept) throw;
+              throw MeshingError(std::string(e.what()) + " (" + args->keep +
+                                 " has the last surface map tried: domain.vtp, surface_map.vtp)");
+            }
             if (r.surface.seed.domain.V.rows() > args->corners)
               progress.warn("no polycube within " + std::to_string(args->corners) + " corners; the one with the fewest (" +
                             std::to_string(r.surface.seed.domain.V.rows()) + ") is used (--strict-corners to fail instead)");

@@ -29,12 +29,15 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   map_opt.max_angle_distortion = opt.max_angle_distortion;
   // A tangled map fails here, before TetGen spends minutes on its split surface.
   auto volume_of = [&](const PolycubeMap& m) {
+    if (opt.on_surface_map) opt.on_surface_map(m);
     if (m.tangled) {
       char what[160];
       std::snprintf(what, sizeof what, "polycube map: angle distortion %.1f at %d corners (at most %.1f)",
                     m.initial.angle, static_cast<int>(m.domain_V.rows()), opt.max_angle_distortion);
       const std::string refined =
-          m.surface_subdivisions > 0 ? ", traced on it refined " + std::to_string(m.surface_subdivisions) + " times" : "";
+          m.surface_subdivisions == 0 ? ""
+          : m.surface_subdivisions == 1 ? ", traced on it refined once"
+                                        : ", traced on it refined " + std::to_string(m.surface_subdivisions) + " times";
       throw MeshingError(std::string(what) + ": the layout's patch boundaries wind around each other (it split the " +
                          std::to_string(surface.V.rows()) + " vertices of the surface to " +
                          std::to_string(m.surface.V.rows()) + refined + ")");

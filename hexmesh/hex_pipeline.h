@@ -1,6 +1,7 @@
 #pragma once
 // The whole pipeline: surface -> polycube map -> volumetric map -> hex mesh.
 #include <array>
+#include <functional>
 
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_optimization.h"
@@ -114,6 +115,9 @@ struct HexPipelineOptions {
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
   double fidelity_tolerance = 0.005;
+  /// Called with each surface map chosen, before its volume stage (and before a tangled one is
+  /// refused): `hex --keep DIR` writes it there, so that a run that fails later leaves it to see.
+  std::function<void(const PolycubeMap&)> on_surface_map;
 };
 
 struct HexPipelineResult {

@@ -238,19 +238,25 @@ namespace polyhex {
 namespace {
 
 // Fertility's layout at the corners it needs winds its patch boundaries around each other (angle
-// distortion over 100): hex says so and exits 3 before the optimization and the volume stage.
+// distortion over 100): hex says so and exits 3 before the optimization and the volume stage,
+// and with --keep leaves the tangled surface map to see (the twisted polycube's, tried last).
 TEST(CliHex, ATangledSurfaceMapExits3BeforeTheVolumeStage) {
   POLYHEX_REQUIRE_SHARED();
   const std::string dir = test::scratch_dir();
   const auto r = run_polyhex("--quiet hex " + test::shared_mesh("fertility.off") + " -o " + dir + "/f.vtu --report " +
-                             dir + "/f.json");
+                             dir + "/f.json --keep " + dir + "/keep");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("angle distortion"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("wind around each other"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("has the last surface map tried"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("TetGen"), std::string::npos) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/f.vtu"));
   EXPECT_FALSE(fs::exists(dir + "/f.json"));
+  EXPECT_TRUE(fs::exists(dir + "/keep/domain.vtp"));
+  EXPECT_TRUE(fs::exists(dir + "/keep/surface_map.vtp"));
+  EXPECT_FALSE(fs::exists(dir + "/keep/tets.vtu"));
+  EXPECT_FALSE(fs::exists(dir + "/keep/report.json"));
 }
 
 TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
