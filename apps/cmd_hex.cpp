@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -17,15 +18,26 @@ namespace polyhex::app {
 
 namespace {
 
+// The volume map's tets with their images (point data `polycube`), regions and which image tets
+// are inverted (cell data `inverted`, 1 where the image has volume <= 0).
+void write_tets(const std::string& path, const VolumeMap& v) {
+  VolumeMesh tets = volume_mesh(v.tets);
+  tets.point_data.push_back({"polycube", v.image, false});
+  tets.cell_data.push_back({"region", v.region.cast<double>(), true});
+  Eigen::VectorXd inverted(v.tets.T.rows());
+  for (Eigen::Index t = 0; t < v.tets.T.rows(); ++t)
+    inverted[t] = tet_signed_volume(v.image.row(v.tets.T(t, 0)), v.image.row(v.tets.T(t, 1)), v.image.row(v.tets.T(t, 2)),
+                                    v.image.row(v.tets.T(t, 3))) <= 0;
+  tets.cell_data.push_back({"inverted", inverted, true});
+  write_volume_mesh(path, tets);
+}
+
 void write_keep(const std::string& dir, const HexPipelineResult& r, const TriMesh& surface) {
   write_surface_stage(dir, r.surface);
   // Where the hex boundary leaves the input surface, over the bounding-box diagonal.
   write_vtp(dir + "/surface_distance.vtp", surface.V, surface.F,
             {{"distance_to_hex_relative", r.fidelity.surface_distance / bounding_box_diagonal(surface.V), false}}, {});
-  VolumeMesh tets = volume_mesh(r.volume.tets);
-  tets.point_data.push_back({"polycube", r.volume.image, false});
-  tets.cell_data.push_back({"region", r.volume.region.cast<double>(), true});
-  write_volume_mesh(dir + "/tets.vtu", tets);
+  write_tets(dir + "/tets.vtu", r.volume);
   // The integer grid on the quantized polycube, with where each of its vertices ended in the solid.
   VolumeMesh grid = volume_mesh(r.hexes.grid);
   grid.point_data.push_back({"solid", r.hexes.hex.V.topRows(r.hexes.grid.V.rows()), false});
@@ -111,22 +123,31 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
-            // With --keep, each surface map is written as soon as it is chosen: a run that fails
-            // in a later stage (or on a tangled map) leaves it to see in ParaView.
-            bool kept = false;
-            if (!args->keep.empty())
+            // With --keep, each surface map is written as soon as it is chosen, and a volume map
+            // that fails with it: a run that fails in a later stage (or on a tangled map) leaves
+            // them to see in ParaView.
+            bool kept = false, kept_tets = false;
+            if (!args->keep.empty()) {
               opt.on_surface_map = [&](const PolycubeMap& m) {
                 ensure_directory(args->keep);
                 write_surface_stage(args->keep, m);
+                std::filesystem::remove(args->keep + "/tets.vtu");  // another surface map's
                 kept = true;
+                kept_tets = false;
               };
+              opt.volume.on_failure = [&](const VolumeMap& v) {
+                write_tets(args->keep + "/tets.vtu", v);
+                kept_tets = true;
+              };
+            }
             HexPipelineResult r;
             try {
               r = hex_pipeline(in.surface, in.report.genus[0], opt);
             } catch (const MeshingError& e) {
               if (!kept) throw;
-              throw MeshingError(std::string(e.what()) + " (" + args->keep +
-                                 " has the last surface map tried: domain.vtp, surface_map.vtp)");
+              throw MeshingError(std::string(e.what()) + " (" + args->keep + " has the last surface map tried: domain.vtp, " +
+                                 (kept_tets ? "surface_map.vtp and its volume map, tets.vtu with cell data inverted)"
+                                            : "surface_map.vtp)"));
             }
             if (r.surface.seed.domain.V.rows() > args->corners)
               progress.warn("no polycube within " + std::to_string(args->corners) + " corners; the one with the fewest (" +

@@ -205,10 +205,12 @@ VolumeMap finish_map(RegionTetMesh solid, const TriMesh& all_surfaces, const Eig
     map.refined_edges += refined.split_edges;
     ++map.refine_rounds;
   }
-  if (map.inverted_after > opt.max_inverted_fraction * static_cast<double>(map.tets.T.rows()))
+  if (map.inverted_after > opt.max_inverted_fraction * static_cast<double>(map.tets.T.rows())) {
+    if (opt.on_failure) opt.on_failure(map);
     throw MeshingError("volume map: " + std::to_string(map.inverted_after) + " of " +
                        std::to_string(map.tets.T.rows()) + " image tets remain inverted after untangling (" +
                        std::to_string(before) + " before)");
+  }
   return map;
 }
 

@@ -3,6 +3,7 @@
 // tetrahedralized with its surfaces kept, refined so that no tet is decided by the boundary alone,
 // mapped harmonically with the surface images as Dirichlet values, and untangled to a map without
 // inverted tets.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -11,6 +12,8 @@
 #include "volume/untangle.h"
 
 namespace polyhex {
+
+struct VolumeMap;
 
 struct VolumeMapOptions {
   /// TetGen volume bound; negative: automatic, the volume l^3 / (6 sqrt 2) of the regular tet whose
@@ -41,6 +44,9 @@ struct VolumeMapOptions {
   /// 2,029 inverted halves), where its rounds only cost time (two whole untanglings). Beyond it
   /// too, an untangling with UntangleOptions::max_inner_folded runs again without the cap.
   int max_refine_inverted = 64;
+  /// Called with the map as it ends where more tets stay inverted than max_inverted_fraction
+  /// allows, before map_volume() throws (`hex --keep DIR` writes it to DIR/tets.vtu).
+  std::function<void(const VolumeMap&)> on_failure;
 };
 
 struct VolumeMap {

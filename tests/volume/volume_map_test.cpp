@@ -106,6 +106,32 @@ TEST(VolumeMap, AffineBoundaryValuesGiveTheAffineMap) {
   }
 }
 
+// A mirrored boundary (an orientation-reversing affine map) leaves every image tet inverted
+// whatever the untangling does: map_volume() hands the map as it ends to on_failure, then throws.
+TEST(VolumeMap, AMapThatStaysInvertedIsHandedToOnFailureBeforeTheError) {
+  const TriMesh s = test::sphere_surface(2);
+  Eigen::MatrixX3d U = s.V;
+  U.col(0) *= -1;
+  VolumeMapOptions opt;
+  opt.untangle.max_outer = 2;
+  int calls = 0;
+  Eigen::Index tets = 0;
+  int inverted = 0;
+  opt.on_failure = [&](const VolumeMap& m) {
+    ++calls;
+    tets = m.tets.T.rows();
+    inverted = 0;
+    for (Eigen::Index t = 0; t < m.tets.T.rows(); ++t)
+      inverted += tet_signed_volume(m.image.row(m.tets.T(t, 0)), m.image.row(m.tets.T(t, 1)), m.image.row(m.tets.T(t, 2)),
+                                    m.image.row(m.tets.T(t, 3))) <= 0;
+    EXPECT_EQ(inverted, m.inverted_after);
+  };
+  EXPECT_THROW(map_volume(s, U, opt), MeshingError);
+  EXPECT_EQ(calls, 1);
+  EXPECT_GT(tets, 0);
+  EXPECT_GT(inverted, 0);
+}
+
 TEST(VolumeMap, BoundaryImageSizeIsChecked) {
   const TriMesh sphere = test::sphere_surface(1);
   EXPECT_THROW(map_volume(sphere, Eigen::MatrixX3d::Zero(3, 3)), InvalidInput);
