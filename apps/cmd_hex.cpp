@@ -24,10 +24,7 @@ void write_tets(const std::string& path, const VolumeMap& v) {
   VolumeMesh tets = volume_mesh(v.tets);
   tets.point_data.push_back({"polycube", v.image, false});
   tets.cell_data.push_back({"region", v.region.cast<double>(), true});
-  Eigen::VectorXd inverted(v.tets.T.rows());
-  for (Eigen::Index t = 0; t < v.tets.T.rows(); ++t)
-    inverted[t] = tet_signed_volume(v.image.row(v.tets.T(t, 0)), v.image.row(v.tets.T(t, 1)), v.image.row(v.tets.T(t, 2)),
-                                    v.image.row(v.tets.T(t, 3))) <= 0;
+  const Eigen::VectorXd inverted = (image_volumes(v.tets, v.image).array() <= 0).cast<double>();
   tets.cell_data.push_back({"inverted", inverted, true});
   write_volume_mesh(path, tets);
 }

@@ -120,10 +120,7 @@ TEST(VolumeMap, AMapThatStaysInvertedIsHandedToOnFailureBeforeTheError) {
   opt.on_failure = [&](const VolumeMap& m) {
     ++calls;
     tets = m.tets.T.rows();
-    inverted = 0;
-    for (Eigen::Index t = 0; t < m.tets.T.rows(); ++t)
-      inverted += tet_signed_volume(m.image.row(m.tets.T(t, 0)), m.image.row(m.tets.T(t, 1)), m.image.row(m.tets.T(t, 2)),
-                                    m.image.row(m.tets.T(t, 3))) <= 0;
+    inverted = count_inverted(m.tets, m.image);
     EXPECT_EQ(inverted, m.inverted_after);
   };
   EXPECT_THROW(map_volume(s, U, opt), MeshingError);
