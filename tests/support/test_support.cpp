@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include "core/subdivision.h"
+
 namespace polyhex::test {
 namespace fs = std::filesystem;
 
@@ -89,30 +91,18 @@ HexMesh hex_ball(int n) {
 }
 
 TriMesh sphere_surface(int subdivisions, double r) {
-  std::vector<Eigen::Vector3d> V = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  std::vector<Eigen::Vector3i> F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                    {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int s = 0; s < subdivisions; ++s) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      V.push_back((V[a] + V[b]).normalized());
-      return mid[key] = static_cast<int>(V.size()) - 1;
-    };
-    std::vector<Eigen::Vector3i> G;
-    for (const auto& f : F) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      G.insert(G.end(), {{f[0], a, c}, {a, f[1], b}, {c, b, f[2]}, {a, b, c}});
-    }
-    F.swap(G);
-  }
   TriMesh m;
-  m.V.resize(static_cast<Eigen::Index>(V.size()), 3);
-  m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
-  for (size_t i = 0; i < V.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = r * V[i].transpose();
-  for (size_t i = 0; i < F.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = F[i].transpose();
+  m.V.resize(6, 3);
+  m.V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+  m.F.resize(8, 3);
+  m.F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+  for (int s = 0; s < subdivisions; ++s) {
+    const Eigen::Index before = m.V.rows();
+    m = midpoint_subdivision(m);
+    for (Eigen::Index v = before; v < m.V.rows(); ++v)  // the midpoints onto the sphere
+      m.V.row(v) = Eigen::Vector3d(m.V.row(v).transpose()).normalized().transpose();
+  }
+  m.V *= r;
   return m;
 }
 
