@@ -128,6 +128,9 @@ struct HexPipelineResult {
   Quantization quantization;
   Eigen::MatrixX3d quantized_image;  ///< #volume.tets.V images in quantized (integer grid) units
   int inverted_after_quantization = 0;  ///< image tets inverted by the quantization, before untangling them
+  /// Their untangling with the folded outer iterations capped left more inverted than the volume
+  /// map did (and than max_inverted_fraction allows), and ran again from the quantized map without the cap.
+  bool quantized_untangling_uncapped = false;
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)
   double min_scaled_jacobian_extracted = 0;  ///< before padding and smoothing
   QuadSmoothing quad_smoothing;   ///< of the boundary quads, before untangling

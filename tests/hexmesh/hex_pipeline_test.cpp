@@ -8,6 +8,7 @@
 #include "core/exact_geometry.h"
 #include "examples/example_solids.h"
 #include "io/surface_io.h"
+#include "io/surface_validation.h"
 #include "support/test_support.h"
 
 namespace polyhex {
@@ -155,6 +156,28 @@ TEST(HexPipeline, BunnyHasNoInvertedHex) {
   // The polycube has no room for the tips of the ears: measured 0.078.
   EXPECT_LT(r.hausdorff_relative, 0.1);
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.984
+}
+
+// Livesu et al.'s block (its published hex mesh's boundary) at about 1.37 times fewer
+// cells than its 2,520 hexes, as bench/peers.sh runs it: quantizing the polycube inverts 59 image
+// tets; the whole untangling capped at 100 L-BFGS iterations per folded outer iteration left 36,
+// more than the volume map's 33, and the run failed (exit 3) until the untangling ran again
+// without the cap.
+TEST(HexPipeline, LivesuBlockMeshesOnceTheQuantizedMapIsUntangledWithoutTheCap) {
+  POLYHEX_REQUIRE_SHARED();
+  SurfaceReport report;
+  const TriMesh s = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/block-boundary.off"), "block",
+                                      &report);
+  HexPipelineOptions opt;
+  opt.cells = 2520 * 100 / 137;
+  const HexPipelineResult r = hex_pipeline(s, report.genus[0], opt);
+  summary("block", s, r);
+  std::cout << "block: quantized map untangled again without the cap: " << r.quantized_untangling_uncapped << "\n";
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.min, 0.1);   // measured 0.196 (hexcheck.py)
+  EXPECT_GT(r.quality.mean, 0.75);  // measured 0.802
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.977
 }
 
 }  // namespace
