@@ -243,7 +243,6 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             report["volume_map"]["inverted_after_quantization"] = r.inverted_after_quantization;
-            report["volume_map"]["quantized_untangling_uncapped"] = r.quantized_untangling_uncapped;
             if (!args->report.empty()) write_json(args->report, report);
             if (!args->keep.empty()) {
               ensure_directory(args->keep);

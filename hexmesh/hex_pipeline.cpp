@@ -81,24 +81,17 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
     for (int v : r.volume.harmonic->free_vertices()) fixed[v] = 0;
     UntangleOptions quantized = opt.volume.untangle;
     quantized.max_stalled_outer = 3;  // tets the volume map left inverted stay so
-    UntangleResult u = untangle_near_first(r.volume.tets, r.quantized_image, fixed, opt.volume.local_rings, quantized,
-                                           r.volume.harmonic->preconditioner());
+    // Without the volume map's cap on folded outer iterations (lenient_volume()): capped, the
+    // whole untangling that follows a failed local one can end where L-BFGS finds no step, and
+    // Livesu's block at 1,839 cells failed (exit 3): 59 image tets inverted after quantizing, 36
+    // left, more than the volume map's 33; uncapped few enough to go on (3,517 hexes, none
+    // inverted). On the meshes of bench/hex.md at 20,000 cells only Max-Planck's hexes change
+    // (min / mean scaled Jacobian 0.304 / 0.967 -> 0.322 / 0.968, 39 -> 33 s).
+    quantized.max_inner_folded = 0;
+    const UntangleResult u = untangle_near_first(r.volume.tets, r.quantized_image, fixed, opt.volume.local_rings, quantized,
+                                                 r.volume.harmonic->preconditioner());
     const double allowed =
         std::max<double>(r.volume.inverted_after, opt.volume.max_inverted_fraction * static_cast<double>(r.volume.tets.T.rows()));
-    // As in map_volume(): the whole untangling with its folded outer iterations capped can end
-    // where L-BFGS finds no step; where it leaves too many tets inverted, it runs again from the
-    // quantized map without the cap. Livesu's block at 1,839 cells: 59 inverted after quantizing,
-    // 36 left capped (exit 3; the volume map left 33), uncapped few enough to go on (its hexes:
-    // 3,517, none inverted).
-    if (u.inverted_after > allowed && quantized.max_inner_folded > 0) {
-      r.quantized_untangling_uncapped = true;
-      UntangleOptions uncapped = quantized;
-      uncapped.max_inner_folded = 0;
-      UntangleResult again = untangle(r.volume.tets, r.quantized_image, fixed, uncapped, r.volume.harmonic->preconditioner());
-      again.iterations += u.iterations;
-      again.inner_iterations += u.inner_iterations;
-      if (again.inverted_after < u.inverted_after) u = std::move(again);
-    }
     if (u.inverted_after > allowed)
       throw MeshingError("hex extraction: " + std::to_string(u.inverted_after) +
                          " image tets stay inverted after quantizing the polycube (" +

@@ -160,10 +160,9 @@ TEST(HexPipeline, BunnyHasNoInvertedHex) {
 
 // Livesu et al.'s block (its published hex mesh's boundary) at about 1.37 times fewer
 // cells than its 2,520 hexes, as bench/peers.sh runs it: quantizing the polycube inverts 59 image
-// tets; the whole untangling capped at 100 L-BFGS iterations per folded outer iteration left 36,
-// more than the volume map's 33, and the run failed (exit 3) until the untangling ran again
-// without the cap.
-TEST(HexPipeline, LivesuBlockMeshesOnceTheQuantizedMapIsUntangledWithoutTheCap) {
+// tets; their whole untangling capped at 100 L-BFGS iterations per folded outer iteration (as the
+// volume map's) left 36, more than the volume map's 33, and the run failed (exit 3).
+TEST(HexPipeline, LivesuBlockMeshesWithTheQuantizedMapUntangledWithoutTheCap) {
   POLYHEX_REQUIRE_SHARED();
   SurfaceReport report;
   const TriMesh s = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/block-boundary.off"), "block",
@@ -172,7 +171,6 @@ TEST(HexPipeline, LivesuBlockMeshesOnceTheQuantizedMapIsUntangledWithoutTheCap) 
   opt.cells = 2520 * 100 / 137;
   const HexPipelineResult r = hex_pipeline(s, report.genus[0], opt);
   summary("block", s, r);
-  std::cout << "block: quantized map untangled again without the cap: " << r.quantized_untangling_uncapped << "\n";
   EXPECT_EQ(r.quality.inverted, 0);
   EXPECT_GT(r.quality.min, 0.1);   // measured 0.196 (hexcheck.py)
   EXPECT_GT(r.quality.mean, 0.75);  // measured 0.802
