@@ -29,7 +29,8 @@ namespace polyhex {
 /// others 2 or fewer): none of their hexes changes.
 /// Where the local untangling fails, the whole one's outer iterations that start with tets
 /// inverted take at most 100 L-BFGS iterations (UntangleOptions::max_inner_folded; 200 once
-/// fold-free; untangle_near_first(); the untangling after quantizing the polycube has no such cap): armadillo's whole untangling at 200 and at 100 ends the same
+/// fold-free; untangle_near_first(); the untangling after quantizing the polycube has no such
+/// cap, hex_pipeline()): armadillo's whole untangling at 200 and at 100 ends the same
 /// outer iterations with 49,960 / 48,563, 30,157 / 30,076 ... 1 / 1 tets inverted and is fold-free
 /// after the 9th, in 40.5 s against 15.8 s. Over three copies of horse's surface moved by round-off
 /// (bench/spread.sh, 10,000 cells; least / median / largest) its hexes stay within the spread: mean
