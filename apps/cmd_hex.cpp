@@ -225,7 +225,10 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"worst_hexes",
                    {{"below", opt.worst_hexes.below}, {"moves", r.worst_hexes.moves},
                     {"hexes_below_before", r.worst_hexes.below_before}, {"hexes_below_after", r.worst_hexes.below_after},
-                    {"min_scaled_jacobian_before", r.worst_hexes.min_before}}}}},
+                    {"min_scaled_jacobian_before", r.worst_hexes.min_before}}},
+                  {"max_min_unfolding",
+                   {{"moves", r.max_min_unfolding.moves}, {"inverted_before", r.max_min_unfolding.inverted_before},
+                    {"inverted_after", r.max_min_unfolding.inverted_after}, {"from_start", r.max_min_unfolded_from_start}}}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},
@@ -240,6 +243,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"hex_sliding", r.seconds_sliding},
                   {"hex_polish", r.seconds_polish},
                   {"hex_worst_hexes", r.seconds_worst_hexes},
+                  {"hex_max_min_unfolding", r.seconds_max_min_unfolding},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             report["volume_map"]["inverted_after_quantization"] = r.inverted_after_quantization;

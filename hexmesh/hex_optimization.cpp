@@ -520,6 +520,7 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   if (sj.size() == 0) return out;
   out.min_before = out.min_after = sj.minCoeff();
   out.below_before = out.below_after = static_cast<int>((sj.array() < opt.below).count());
+  out.inverted_before = out.inverted_after = static_cast<int>((sj.array() <= 0).count());
   if (out.below_before == 0) return out;
   // With a surface, OnSurface vertices move too, on it, under the coverage guard, and so do the
   // Fixed ones with opt.move_fixed.
@@ -537,6 +538,13 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   const Eigen::MatrixX3d origin = mesh.V;
   Eigen::MatrixX3d shadow = surface ? mesh.V : Eigen::MatrixX3d();  // mesh.V but for the step tried
   const auto hexes = vertex_hexes(mesh);
+  // Unfolding: the hexes within opt.unfold_rings of the inverted ones.
+  std::vector<char> near;
+  if (opt.unfold) {
+    std::vector<char> inverted(static_cast<size_t>(sj.size()), 0);
+    for (Eigen::Index h = 0; h < sj.size(); ++h) inverted[static_cast<size_t>(h)] = sj[h] <= 0;
+    near = hexes_near(mesh, inverted, opt.unfold_rings);
+  }
   std::vector<Eigen::RowVector3d> directions;
   for (int axis = 0; axis < 3; ++axis)
     for (double sign : {1.0, -1.0}) {
@@ -557,7 +565,7 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
       std::vector<std::pair<double, int>> queue;
       std::vector<char> queued(mesh.V.rows(), 0);
       for (Eigen::Index h = 0; h < sj.size(); ++h)
-        if (sj[h] < opt.below)
+        if (sj[h] < opt.below && (near.empty() || near[static_cast<size_t>(h)]))
           for (int k = 0; k < 8; ++k) {
             const int v = mesh.H(h, k);
             if ((roles[v] == VertexRole::Free || (surface && roles[v] == VertexRole::OnSurface) ||
@@ -577,6 +585,7 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
         const double spacing = mean_edge_at(mesh, star, v);
         double best = worst, sum = 0;
         for (int h : star) sum += sj[h];
+        const bool unfold = opt.unfold && worst <= 0;
         Eigen::RowVector3d best_position = start;
         trial.resize(star.size());
         for (double step = 0.25; step >= 1.0 / 32 && best == worst; step *= 0.5)
@@ -596,9 +605,11 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
               q = std::min(q, trial[i]);
               trial_sum += trial[i];
               // A hex at or above the bar stays there; one below it may fall while the worst rises.
-              allowed = trial[i] >= sj[star[i]] || sj[star[i]] < opt.below || trial[i] >= opt.below;
+              // Unfolding, no hex inverts that was not.
+              allowed = unfold ? trial[i] > 0 || sj[star[i]] <= 0
+                               : trial[i] >= sj[star[i]] || sj[star[i]] < opt.below || trial[i] >= opt.below;
             }
-            if (trial_sum < sum) allowed = false;  // the mean never falls
+            if (!unfold && trial_sum < sum) allowed = false;  // the mean never falls
             if (allowed && q > best + 1e-12) best = q, best_position = mesh.V.row(v);
           }
         mesh.V.row(v) = start;
@@ -619,6 +630,7 @@ WorstHexRaise raise_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& ro
   }
   out.min_after = sj.minCoeff();
   out.below_after = static_cast<int>((sj.array() < opt.below).count());
+  out.inverted_after = static_cast<int>((sj.array() <= 0).count());
   return out;
 }
 

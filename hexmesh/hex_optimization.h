@@ -184,11 +184,19 @@ struct WorstHexOptions {
   /// through the rest of the optimization so that the boundary keeps to the creases; here the
   /// coverage guard bounds how far the surface, creases included, may end from the hex boundary.
   bool move_fixed = true;
+  /// A vertex with an inverted hex (scaled Jacobian <= 0) moves under the max-min rule alone: a
+  /// step is kept if it raises the least scaled Jacobian of its hexes and inverts none that was
+  /// not, whatever it does to their sum and to the bar (the coverage guard and the step rules
+  /// stay); the other vertices as without, but only those of the hexes within unfold_rings rings
+  /// of the inverted ones. For the hexes left inverted at the end.
+  bool unfold = false;
+  int unfold_rings = 2;
 };
 
 struct WorstHexRaise {
   int moves = 0;                       ///< accepted vertex moves
   int below_before = 0, below_after = 0;  ///< hexes below opt.below
+  int inverted_before = 0, inverted_after = 0;  ///< hexes of scaled Jacobian <= 0
   double min_before = 1, min_after = 1;   ///< least scaled Jacobian of the mesh
 };
 

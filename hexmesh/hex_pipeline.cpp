@@ -215,6 +215,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   hex_untangle.min_outer_progress = 0.2;
   hex_untangle.energy_tolerance = 1e-3;
   const SurfaceProjector projector(surface);
+  std::vector<char> left_inverted;  // hexes inverted by the last finish() before its max-min unfolding
   auto finish = [&](const HexTargets& target) {
     t_untangle = std::chrono::steady_clock::now();
     r.untangling = untangle_hexes(r.hexes.hex, roles, hex_untangle, target);
@@ -302,26 +303,60 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
       r.polish_put_back = put_back_harmed(r.hexes.hex, roles, origin, before, {floor, 2, polish, target});
       r.seconds_polish = seconds_since(t_polish);
     }
+    const Eigen::MatrixX3d before_worst = r.hexes.hex.V;
     if (opt.worst_hexes.sweeps > 0) {
       const auto t_worst = std::chrono::steady_clock::now();
       r.worst_hexes = raise_worst_hexes(r.hexes.hex, roles, opt.worst_hexes, &surface, &projector);
       r.seconds_worst_hexes = seconds_since(t_worst);
+    }
+    // Hexes still inverted: their vertices move under the max-min rule alone, the mean and the
+    // bar yielding to the unfolding, the others' as before (raise_worst_hexes() with unfold),
+    // from where the bar's pass ended and, again, from where it began; the one with fewer inverted
+    // hexes (then the higher mean) is kept. (livesu2015's boundaries as bench/peers.sh meshes them:
+    // cap 1 -> 0 inverted hexes and armadillo 5 -> 2, from the end; dragon 5 -> 2, from the start,
+    // 3 from the end alone. Over all the hexes below the bar instead of 2 rings around the
+    // inverted ones: the same counts, cap's run 27 -> 38 s.) The fallback below knows which hexes
+    // the bar's pass left inverted.
+    const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
+    left_inverted.assign(static_cast<size_t>(sj.size()), 0);
+    for (Eigen::Index h = 0; h < sj.size(); ++h) left_inverted[static_cast<size_t>(h)] = sj[h] <= 0;
+    r.max_min_unfolding = {};
+    r.max_min_unfolded_from_start = false;
+    if (opt.max_min_unfold_sweeps > 0 && (sj.array() <= 0).any()) {
+      const auto t_unfold = std::chrono::steady_clock::now();
+      WorstHexOptions unfold = opt.worst_hexes;
+      unfold.unfold = true;
+      unfold.sweeps = opt.max_min_unfold_sweeps;
+      r.max_min_unfolding = raise_worst_hexes(r.hexes.hex, roles, unfold, &surface, &projector);
+      HexMesh again{before_worst, r.hexes.hex.H};
+      const WorstHexRaise from_start = raise_worst_hexes(again, roles, unfold, &surface, &projector);
+      if (from_start.inverted_after < r.max_min_unfolding.inverted_after ||
+          (from_start.inverted_after == r.max_min_unfolding.inverted_after &&
+           scaled_jacobians(again).mean() > scaled_jacobians(r.hexes.hex).mean())) {
+        r.hexes.hex.V = std::move(again.V);
+        r.max_min_unfolding = from_start;
+        r.max_min_unfolded_from_start = true;
+      }
+      r.max_min_unfolding.inverted_before = static_cast<int>((sj.array() <= 0).count());
+      r.seconds_max_min_unfolding = seconds_since(t_unfold);
     }
   };
   const bool fallback = opt.cube_fallback && opt.target == HexTarget::Box;
   const HexPipelineResult unfinished = fallback ? r : HexPipelineResult{};
   finish(opt.target);
   r.targets = opt.target;
+  // A run that left hexes inverted before its max-min unfolding is tried again with Cube targets,
+  // and the meshes are compared as they end, unfolded. (With the unfolding rule in worst_hexes'
+  // pass itself and the fallback left to what that leaves inverted, livesu2015's cap kept its box
+  // run, none inverted and mean 0.699; now its mixed run, none inverted and 0.722.)
   for (int run = 0; fallback && run < 2; ++run) {
+    if (r.max_min_unfolding.inverted_before == 0) break;
     const Eigen::VectorXd sj = scaled_jacobians(r.hexes.hex);
-    std::vector<char> inverted(static_cast<size_t>(sj.size()), 0);
-    for (Eigen::Index h = 0; h < sj.size(); ++h) inverted[static_cast<size_t>(h)] = sj[h] <= 0;
-    const auto count = std::count(inverted.begin(), inverted.end(), 1);
-    if (count == 0) break;
+    const auto count = (sj.array() <= 0).count();
     HexTargets targets(HexTarget::Cube);
     if (run == 0) {
       targets.all = HexTarget::Box;
-      targets.cube = hexes_near(r.hexes.hex, inverted, opt.cube_fallback_rings);
+      targets.cube = hexes_near(r.hexes.hex, left_inverted, opt.cube_fallback_rings);
     }
     HexPipelineResult best = std::move(r);
     r = unfinished;

@@ -90,7 +90,7 @@ struct HexPipelineOptions {
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   /// What the hexes aim at in the untanglings, the release and the sliding (--cube-targets: Cube).
   HexTarget target = HexTarget::Box;
-  /// With Box targets, where hexes stay inverted at the end: the steps from the interior
+  /// With Box targets, where hexes stay inverted before the max-min unfolding (max_min_unfold_sweeps): the steps from the interior
   /// untangling on again, with Cube targets on the hexes left inverted and cube_fallback_rings
   /// rings of hexes around them (Box on the others), then, if some still stay inverted, with Cube
   /// targets on all; of the meshes made, the one with the fewest inverted hexes (then the higher
@@ -113,6 +113,11 @@ struct HexPipelineOptions {
   /// below worst_hexes.below (raise_worst_hexes(); sweeps 0: none): the minimum and the mean
   /// cannot fall, the surface's distance to the hex boundary is guarded.
   WorstHexOptions worst_hexes;
+  /// Sweeps of the last step of each run, after worst_hexes: where hexes are still inverted,
+  /// raise_worst_hexes() with `unfold`, from where worst_hexes' pass ended and from where it
+  /// began, the better kept (0: none). The Cube fallback is tried where hexes were inverted
+  /// before it, and the runs are compared after it.
+  int max_min_unfold_sweeps = 20;
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
   double fidelity_tolerance = 0.005;
@@ -149,6 +154,11 @@ struct HexPipelineResult {
   double seconds_polish = 0;
   WorstHexRaise worst_hexes;          ///< of raise_worst_hexes(), after the polish
   double seconds_worst_hexes = 0;
+  /// Of the last step (max_min_unfold_sweeps) of the run kept; inverted_before: the hexes that
+  /// worst_hexes' pass left inverted.
+  WorstHexRaise max_min_unfolding;
+  bool max_min_unfolded_from_start = false;  ///< the unfolding kept is the one from where worst_hexes' pass began
+  double seconds_max_min_unfolding = 0;
   int released_vertices = 0;       ///< surface vertices freed to untangle hexes that stayed inverted
   int smoothing_moves = 0;
   Eigen::VectorXd scaled_jacobian;   ///< per hex

@@ -282,6 +282,37 @@ TEST(RaiseWorstHexes, FixedVerticesOfTheWorstHexesMoveWithMoveFixed) {
   EXPECT_LE(surface_fidelity(grid, box, 0.01).hausdorff, hausdorff_before + 1e-12);
 }
 
+// A vertex of the top face slid across its cell's diagonal folds the hexes under it. Unfolding
+// leaves none inverted, inverts none, raises the least scaled Jacobian and keeps the top vertex
+// on its face and the box edges (Fixed, move_fixed off) where they are; a perfect grid stays.
+TEST(RaiseWorstHexes, UnfoldingLeavesNoHexInvertedAndInvertsNone) {
+  const int n = 4;
+  HexMesh grid = test::hex_grid(n);
+  const std::vector<VertexRole> roles = box_roles(grid, n);
+  const TriMesh box = test::box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(n));
+  WorstHexOptions unfold;
+  unfold.unfold = true;
+  unfold.move_fixed = false;
+  EXPECT_EQ(raise_worst_hexes(grid, roles, unfold, &box).moves, 0);
+  const int top = vertex(n, 2, 2, n);
+  grid.V.row(top) += Eigen::RowVector3d(0.8, 0.8, 0);
+  const HexMesh before = grid;
+  const Eigen::VectorXd sj_before = scaled_jacobians(grid);
+  ASSERT_GE((sj_before.array() <= 0).count(), 1);
+  const WorstHexRaise r = raise_worst_hexes(grid, roles, unfold, &box);
+  const Eigen::VectorXd sj = scaled_jacobians(grid);
+  EXPECT_EQ(r.inverted_before, (sj_before.array() <= 0).count());
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_EQ((sj.array() <= 0).count(), 0);
+  EXPECT_GT(r.min_after, r.min_before);
+  EXPECT_DOUBLE_EQ(r.min_after, sj.minCoeff());
+  EXPECT_NEAR(grid.V(top, 2), n, 1e-12);  // on the top face
+  for (Eigen::Index v = 0; v < grid.V.rows(); ++v)
+    if (roles[static_cast<size_t>(v)] == VertexRole::Fixed) {
+      ASSERT_TRUE(grid.V.row(v) == before.V.row(v)) << "vertex " << v;
+    }
+}
+
 TEST(UntangleHexes, RejectsRolesOfTheWrongSize) {
   HexMesh grid = test::hex_grid(2);
   EXPECT_THROW(untangle_hexes(grid, std::vector<VertexRole>(3, VertexRole::Free)), InvalidInput);

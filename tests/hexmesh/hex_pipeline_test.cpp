@@ -178,6 +178,28 @@ TEST(HexPipeline, LivesuBlockMeshesWithTheQuantizedMapUntangledWithoutTheCap) {
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.977
 }
 
+// Livesu et al.'s cap at about 1.37 times fewer cells than its 4,420 hexes, as bench/peers.sh
+// runs it: one padding hex was left inverted (-0.010) behind a surface quad corner nearly flat,
+// which only a step of a surface vertex that lowers the mean and two hexes below 0.3 unfolds (the
+// last step, unfold_sweeps).
+TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
+  POLYHEX_REQUIRE_SHARED();
+  SurfaceReport report;
+  const TriMesh s = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/cap-boundary.off"), "cap",
+                                      &report);
+  HexPipelineOptions opt;
+  opt.cells = 4420 * 100 / 137;
+  const HexPipelineResult r = hex_pipeline(s, report.genus[0], opt);
+  summary("cap", s, r);
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.min, 0);      // measured 0.020 (hexcheck.py)
+  EXPECT_GT(r.quality.mean, 0.7);   // measured 0.722
+  EXPECT_GE(r.max_min_unfolding.inverted_before, 1);  // left by worst_hexes' pass
+  EXPECT_EQ(r.max_min_unfolding.inverted_after, 0);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.982
+}
+
 }  // namespace
 }  // namespace polyhex
 
