@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <string>
 
 #include "core/error.h"
 #include "core/exact_geometry.h"
@@ -158,46 +159,54 @@ TEST(HexPipeline, BunnyHasNoInvertedHex) {
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.984
 }
 
-// Livesu et al.'s block (its published hex mesh's boundary) at about 1.37 times fewer
-// cells than its 2,520 hexes, as bench/peers.sh runs it: quantizing the polycube inverts 59 image
-// tets; their whole untangling capped at 100 L-BFGS iterations per folded outer iteration (as the
-// volume map's) left 36, more than the volume map's 33, and the run failed (exit 3).
-TEST(HexPipeline, LivesuBlockMeshesWithTheQuantizedMapUntangledWithoutTheCap) {
-  POLYHEX_REQUIRE_SHARED();
+// The boundary of Livesu et al.'s published polycube hex mesh NAME, meshed as bench/peers.sh
+// does: at about 1.37 times fewer cells than its `published` hexes (padding adds about that).
+struct LivesuRun {
+  TriMesh surface;
+  HexPipelineResult result;
+};
+LivesuRun mesh_livesu(const std::string& name, int published) {
   SurfaceReport report;
-  const TriMesh s = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/block-boundary.off"), "block",
-                                      &report);
+  LivesuRun run;
+  run.surface = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/" + name + "-boundary.off"), name,
+                                  &report);
   HexPipelineOptions opt;
-  opt.cells = 2520 * 100 / 137;
-  const HexPipelineResult r = hex_pipeline(s, report.genus[0], opt);
-  summary("block", s, r);
-  EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.min, 0.1);   // measured 0.196 (hexcheck.py)
-  EXPECT_GT(r.quality.mean, 0.75);  // measured 0.802
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
-  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.977
+  opt.cells = published * 100 / 137;
+  run.result = hex_pipeline(run.surface, report.genus[0], opt);
+  summary(name, run.surface, run.result);
+  return run;
 }
 
-// Livesu et al.'s cap at about 1.37 times fewer cells than its 4,420 hexes, as bench/peers.sh
-// runs it: one padding hex was left inverted (-0.010) behind a surface quad corner nearly flat,
-// which only a step of a surface vertex that lowers the mean and two hexes below 0.3 unfolds (the
-// last step, unfold_sweeps).
+// No hex inverted, the boundary on the surface, the volume within 3%.
+void expect_valid_livesu_mesh(const LivesuRun& run) {
+  const HexPipelineResult& r = run.result;
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, run.surface), 1e-6 * bounding_box_diagonal(run.surface.V));
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(run.surface), 1.0, 0.03);  // measured 0.977 (block), 0.982 (cap)
+}
+
+// Livesu et al.'s block: quantizing the polycube inverts 59 image tets; their whole untangling
+// capped at 100 L-BFGS iterations per folded outer iteration (as the volume map's) left 36, more
+// than the volume map's 33, and the run failed (exit 3).
+TEST(HexPipeline, LivesuBlockMeshesWithTheQuantizedMapUntangledWithoutTheCap) {
+  POLYHEX_REQUIRE_SHARED();
+  const LivesuRun run = mesh_livesu("block", 2520);
+  expect_valid_livesu_mesh(run);
+  EXPECT_GT(run.result.quality.min, 0.1);   // measured 0.196 (hexcheck.py)
+  EXPECT_GT(run.result.quality.mean, 0.75);  // measured 0.802
+}
+
+// Livesu et al.'s cap: one padding hex was left inverted (-0.010) behind a nearly flat surface
+// quad corner, which only a step of a surface vertex that lowers the mean and takes two hexes
+// below 0.3 unfolds (the max-min unfolding, max_min_unfold_sweeps).
 TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
   POLYHEX_REQUIRE_SHARED();
-  SurfaceReport report;
-  const TriMesh s = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/cap-boundary.off"), "cap",
-                                      &report);
-  HexPipelineOptions opt;
-  opt.cells = 4420 * 100 / 137;
-  const HexPipelineResult r = hex_pipeline(s, report.genus[0], opt);
-  summary("cap", s, r);
-  EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.min, 0);      // measured 0.020 (hexcheck.py)
-  EXPECT_GT(r.quality.mean, 0.7);   // measured 0.722
-  EXPECT_GE(r.max_min_unfolding.inverted_before, 1);  // left by worst_hexes' pass
-  EXPECT_EQ(r.max_min_unfolding.inverted_after, 0);
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
-  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.982
+  const LivesuRun run = mesh_livesu("cap", 4420);
+  expect_valid_livesu_mesh(run);
+  EXPECT_GT(run.result.quality.min, 0);     // measured 0.020 (hexcheck.py)
+  EXPECT_GT(run.result.quality.mean, 0.7);  // measured 0.722
+  EXPECT_GE(run.result.max_min_unfolding.inverted_before, 1);  // left by worst_hexes' pass
+  EXPECT_EQ(run.result.max_min_unfolding.inverted_after, 0);
 }
 
 }  // namespace
