@@ -90,11 +90,11 @@ struct HexPipelineOptions {
   int release_attempts = 3;          ///< rounds of freeing the surface vertices of hexes left inverted
   /// What the hexes aim at in the untanglings, the release and the sliding (--cube-targets: Cube).
   HexTarget target = HexTarget::Box;
-  /// With Box targets, where hexes stay inverted before the max-min unfolding (max_min_unfold_sweeps): the steps from the interior
-  /// untangling on again, with Cube targets on the hexes left inverted and cube_fallback_rings
-  /// rings of hexes around them (Box on the others), then, if some still stay inverted, with Cube
-  /// targets on all; of the meshes made, the one with the fewest inverted hexes (then the higher
-  /// mean) is kept.
+  /// With Box targets, where hexes stay inverted before the max-min unfolding
+  /// (max_min_unfold_sweeps): the steps from the interior untangling on again, with Cube targets
+  /// on the hexes left inverted and cube_fallback_rings rings of hexes around them (Box on the
+  /// others), then, if some still stay inverted, with Cube targets on all; of the meshes made, the
+  /// one with the fewest inverted hexes (then the higher mean) is kept.
   bool cube_fallback = true;
   /// At 10,000 cells (bench/hex.md), where the Box run left one inverted hex, min / mean scaled
   /// Jacobian with 4 rings against Cube on all: bunny 0.017 / 0.879 against 0.015 / 0.835 (396 of
