@@ -53,6 +53,27 @@ nlohmann::json quad_untangling_json(const QuadUntangling& u) {
           {"uncovered_surface_vertices", u.uncovered}, {"held_for_coverage", u.held}};
 }
 
+// The pipeline's defaults, for the options' (one object: a temporary in Args drew GCC 12's
+// -Wmaybe-uninitialized from inside std::vector).
+const HexPipelineOptions kDefaults;
+
+nlohmann::json regrid_json(const std::vector<RegridRun>& runs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RegridRun& g : runs) {
+    nlohmann::json run = {{"cells_factor", g.cells_factor}, {"seconds", g.seconds}};
+    if (g.failure.empty()) {
+      run["hexes"] = g.hexes;
+      run["inverted"] = g.inverted;
+      run["min_scaled_jacobian"] = g.min_scaled_jacobian;
+      run["mean_scaled_jacobian"] = g.mean_scaled_jacobian;
+    } else {
+      run["failure"] = g.failure;
+    }
+    out.push_back(run);
+  }
+  return out;
+}
+
 }  // namespace
 
 Command add_hex(CLI::App& app, const GlobalOptions& g) {
@@ -64,9 +85,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double size = -1;
     double untangle_seconds = UntangleOptions{}.max_seconds;
     double alpha = 1.0;
-    int optimize_rounds = HexPipelineOptions{}.optimize_rounds;
+    int optimize_rounds = kDefaults.optimize_rounds;
     bool no_align = false, no_padding = false, cube_targets = false, no_sliding = false, strict_corners = false,
-         strict_inverted = false;
+         strict_inverted = false, no_regrid = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -81,6 +102,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 "exit 3 when no polycube fits the corner budget (default: take the one with the fewest corners found)");
   sub->add_flag("--strict-inverted", args->strict_inverted,
                 "exit 3, writing nothing, when hexes stay inverted (default: write them, with a warning naming the worst)");
+  sub->add_flag("--no-regrid", args->no_regrid,
+                "where hexes stay inverted, do not mesh again at 0.95 and 1.05 times the cell count (default: do, and keep "
+                "the mesh with the fewest inverted hexes)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
   add_seed_dilation_option(sub, args->seed_dilation);
@@ -117,6 +141,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             opt.padding = !args->no_padding;
             if (args->cube_targets) opt.target = HexTarget::Cube;
             if (args->no_sliding) opt.sliding.rounds = 0;
+            if (args->no_regrid) opt.regrid_cells.clear();
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
@@ -170,6 +195,11 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                    << " hexes stay inverted (scaled Jacobian <= 0); the worst, hex " << worst.index << " at ("
                    << worst.centre.x() << ", " << worst.centre.y() << ", " << worst.centre.z() << "), has "
                    << worst.scaled_jacobian;
+              if (r.regrid_runs.size() > 1) {
+                what << " (the fewest of " << r.regrid_runs.size() << " grids tried, at";
+                for (size_t i = 0; i < r.regrid_runs.size(); ++i) what << (i ? ", " : " ") << r.regrid_runs[i].cells_factor;
+                what << " times the cells: this one at " << r.cells_factor << ")";
+              }
               if (args->strict_inverted) throw MeshingError("hex optimization: " + what.str());
               progress.warn(what.str() + ": FEM solvers reject inverted elements (cell data scaled_jacobian shows "
                             "them; --strict-inverted exits 3 instead of writing them)");
@@ -228,7 +258,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                     {"min_scaled_jacobian_before", r.worst_hexes.min_before}}},
                   {"max_min_unfolding",
                    {{"moves", r.max_min_unfolding.moves}, {"inverted_before", r.max_min_unfolding.inverted_before},
-                    {"inverted_after", r.max_min_unfolding.inverted_after}, {"from_start", r.max_min_unfolded_from_start}}}}},
+                    {"inverted_after", r.max_min_unfolding.inverted_after}, {"from_start", r.max_min_unfolded_from_start}}},
+                  {"regrid", {{"cells_factor", r.cells_factor}, {"runs", regrid_json(r.regrid_runs)}}}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},
@@ -244,6 +275,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"hex_polish", r.seconds_polish},
                   {"hex_worst_hexes", r.seconds_worst_hexes},
                   {"hex_max_min_unfolding", r.seconds_max_min_unfolding},
+                  {"hex_stage", r.seconds_hex_stage},
                   {"total", progress.total_seconds()}}},
                 {"peak_rss_mb", peak_rss_mb()}};
             report["volume_map"]["inverted_after_quantization"] = r.inverted_after_quantization;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "core/error.h"
@@ -14,63 +15,12 @@
 #include "volume/untangle.h"
 
 namespace polyhex {
-HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt) {
-  HexPipelineResult r;
-  PolycubeMapOptions map_opt;
-  map_opt.corner_budget = opt.corner_budget;
-  map_opt.exceed_budget = !opt.strict_budget;
-  map_opt.align = opt.align;
-  map_opt.seed_starts = opt.seed_starts;
-  map_opt.simplified_seed_starts = opt.simplified_seed_starts;
-  map_opt.seed_dilation = opt.seed_dilation;
-  map_opt.optimize = opt.optimize_rounds > 0;
-  map_opt.alpha = opt.alpha;
-  map_opt.max_iterations = opt.optimize_rounds;
-  map_opt.max_angle_distortion = opt.max_angle_distortion;
-  // A tangled map fails here, before TetGen spends minutes on its split surface.
-  auto volume_of = [&](const PolycubeMap& m) {
-    if (opt.on_surface_map) opt.on_surface_map(m);
-    if (m.tangled) {
-      char what[160];
-      std::snprintf(what, sizeof what, "polycube map: angle distortion %.1f at %d corners (at most %.1f)",
-                    m.initial.angle, static_cast<int>(m.domain_V.rows()), opt.max_angle_distortion);
-      const std::string refined =
-          m.surface_subdivisions == 0 ? ""
-          : m.surface_subdivisions == 1 ? ", traced on it refined once"
-                                        : ", traced on it refined " + std::to_string(m.surface_subdivisions) + " times";
-      throw MeshingError(std::string(what) + ": the layout's patch boundaries wind around each other (it split the " +
-                         std::to_string(surface.V.rows()) + " vertices of the surface to " +
-                         std::to_string(m.surface.V.rows()) + refined + ")");
-    }
-    return map_volume(m.surface, m.U, opt.volume);
-  };
-  r.surface = polycube_map(surface, genus, map_opt);
-  try {
-    r.volume = volume_of(r.surface);
-  } catch (const MeshingError& untwisted) {
-    // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
-    // tets around it: kitten), but its map can be tangled or its volume map fail where the twisted
-    // one's does not (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted, 2,170 in one
-    // cluster; none with its twisted corners kept): that one is tried before giving up.
-    map_opt.untwist = false;
-    PolycubeMap twisted;
-    try {
-      twisted = polycube_map(surface, genus, map_opt);
-    } catch (const MeshingError&) {
-      throw untwisted;
-    }
-    if (twisted.seed.voxels == r.surface.seed.voxels) throw;  // no twisted corner was removed: the same map
-    try {
-      r.volume = volume_of(twisted);
-    } catch (const MeshingError& e) {
-      throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
-    }
-    r.surface = std::move(twisted);
-  }
+namespace {
 
+// From the quantization on, at cell size h: r.surface and r.volume are set, the rest is filled.
+void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const HexPipelineOptions& opt) {
   auto t = std::chrono::steady_clock::now();
   const auto& domain = r.surface.seed.domain;
-  const double h = opt.size > 0 ? opt.size : cell_size_for(quad_volume(r.surface.domain_V, domain.Q), opt.cells);
   r.quantization = quantize(r.surface.domain_V, h);
   const Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V).array().round().matrix();
   r.quantized_image = r.quantization.apply(r.volume.image);
@@ -374,6 +324,108 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   const double diagonal = bounding_box_diagonal(surface.V);
   r.fidelity = surface_fidelity(r.hexes.hex, surface, opt.fidelity_tolerance * diagonal);
   r.hausdorff_relative = r.fidelity.hausdorff / diagonal;
+}
+
+}  // namespace
+
+HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt) {
+  HexPipelineResult r;
+  PolycubeMapOptions map_opt;
+  map_opt.corner_budget = opt.corner_budget;
+  map_opt.exceed_budget = !opt.strict_budget;
+  map_opt.align = opt.align;
+  map_opt.seed_starts = opt.seed_starts;
+  map_opt.simplified_seed_starts = opt.simplified_seed_starts;
+  map_opt.seed_dilation = opt.seed_dilation;
+  map_opt.optimize = opt.optimize_rounds > 0;
+  map_opt.alpha = opt.alpha;
+  map_opt.max_iterations = opt.optimize_rounds;
+  map_opt.max_angle_distortion = opt.max_angle_distortion;
+  // A tangled map fails here, before TetGen spends minutes on its split surface.
+  auto volume_of = [&](const PolycubeMap& m) {
+    if (opt.on_surface_map) opt.on_surface_map(m);
+    if (m.tangled) {
+      char what[160];
+      std::snprintf(what, sizeof what, "polycube map: angle distortion %.1f at %d corners (at most %.1f)",
+                    m.initial.angle, static_cast<int>(m.domain_V.rows()), opt.max_angle_distortion);
+      const std::string refined =
+          m.surface_subdivisions == 0 ? ""
+          : m.surface_subdivisions == 1 ? ", traced on it refined once"
+                                        : ", traced on it refined " + std::to_string(m.surface_subdivisions) + " times";
+      throw MeshingError(std::string(what) + ": the layout's patch boundaries wind around each other (it split the " +
+                         std::to_string(surface.V.rows()) + " vertices of the surface to " +
+                         std::to_string(m.surface.V.rows()) + refined + ")");
+    }
+    return map_volume(m.surface, m.U, opt.volume);
+  };
+  r.surface = polycube_map(surface, genus, map_opt);
+  try {
+    r.volume = volume_of(r.surface);
+  } catch (const MeshingError& untwisted) {
+    // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
+    // tets around it: kitten), but its map can be tangled or its volume map fail where the twisted
+    // one's does not (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted, 2,170 in one
+    // cluster; none with its twisted corners kept): that one is tried before giving up.
+    map_opt.untwist = false;
+    PolycubeMap twisted;
+    try {
+      twisted = polycube_map(surface, genus, map_opt);
+    } catch (const MeshingError&) {
+      throw untwisted;
+    }
+    if (twisted.seed.voxels == r.surface.seed.voxels) throw;  // no twisted corner was removed: the same map
+    try {
+      r.volume = volume_of(twisted);
+    } catch (const MeshingError& e) {
+      throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
+    }
+    r.surface = std::move(twisted);
+  }
+
+  const double h =
+      opt.size > 0 ? opt.size : cell_size_for(quad_volume(r.surface.domain_V, r.surface.seed.domain.Q), opt.cells);
+  // The hex stage at h, then, where its mesh keeps hexes inverted (or it fails), again on grids
+  // of other cell counts (regrid_cells) until one keeps none; the fewest inverted hexes, then the
+  // higher mean scaled Jacobian, are kept. Which hexes stay inverted depends on where the grid
+  // falls on the map: livesu2015's armadillo (bench/peers.sh) keeps 2 at 21,850 cells, 0 at
+  // 20,800 and 1 at 23,000; dragon 2 at 10,225, 0 at 9,700 and at 10,750.
+  const HexPipelineResult maps = opt.regrid_cells.empty() ? HexPipelineResult{} : r;
+  std::vector<RegridRun> runs;
+  auto run = [&](HexPipelineResult& into, double cells_factor) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RegridRun g;
+    g.cells_factor = cells_factor;
+    try {
+      hex_stage(into, surface, h / std::cbrt(cells_factor), opt);
+      g.hexes = into.quality.cells;
+      g.inverted = into.quality.inverted;
+      g.min_scaled_jacobian = into.quality.min;
+      g.mean_scaled_jacobian = into.quality.mean;
+    } catch (const MeshingError& e) {
+      g.failure = e.what();
+    }
+    g.seconds = seconds_since(t0);
+    runs.push_back(g);
+    return g.failure.empty();
+  };
+  const auto t_hex = std::chrono::steady_clock::now();
+  bool have = run(r, 1.0);
+  for (const double f : opt.regrid_cells) {
+    if (have && r.quality.inverted == 0) break;
+    HexPipelineResult again;
+    again.surface = maps.surface;
+    again.volume = maps.volume;
+    if (!run(again, f)) continue;
+    if (!have || again.quality.inverted < r.quality.inverted ||
+        (again.quality.inverted == r.quality.inverted && again.quality.mean > r.quality.mean)) {
+      r = std::move(again);
+      r.cells_factor = f;
+      have = true;
+    }
+  }
+  if (!have) throw MeshingError(runs.front().failure);  // every run failed: the first one's reason
+  r.regrid_runs = std::move(runs);
+  r.seconds_hex_stage = seconds_since(t_hex);
   return r;
 }
 

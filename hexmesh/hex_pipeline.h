@@ -2,6 +2,8 @@
 // The whole pipeline: surface -> polycube map -> volumetric map -> hex mesh.
 #include <array>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_optimization.h"
@@ -118,12 +120,26 @@ struct HexPipelineOptions {
   /// began, the better kept (0: none). The Cube fallback is tried where hexes were inverted
   /// before it, and the runs are compared after it.
   int max_min_unfold_sweeps = 20;
+  /// Where the hex stage (from the quantization of the polycube on) leaves hexes inverted, or
+  /// fails: run it again at these multiples of the cell count (the cell size over their cube
+  /// roots, with `size` too), in order, until a mesh keeps none; of the meshes made, the one with
+  /// the fewest inverted hexes (then the higher mean scaled Jacobian) is kept (empty: no rerun).
+  std::vector<double> regrid_cells = {0.95, 1.05};
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
   double fidelity_tolerance = 0.005;
   /// Called with each surface map chosen, before its volume stage (and before a tangled one is
   /// refused): `hex --keep DIR` writes it there, so that a run that fails later leaves it to see.
   std::function<void(const PolycubeMap&)> on_surface_map;
+};
+
+/// One run of the hex stage (hex_pipeline(), HexPipelineOptions::regrid_cells).
+struct RegridRun {
+  double cells_factor = 1;   ///< its cell count over the one asked for
+  int hexes = 0, inverted = 0;
+  double min_scaled_jacobian = 0, mean_scaled_jacobian = 0;
+  double seconds = 0;
+  std::string failure;       ///< the MeshingError's message where it failed (then no mesh)
 };
 
 struct HexPipelineResult {
@@ -171,6 +187,11 @@ struct HexPipelineResult {
   /// Runs of the steps with Cube targets after the Box run kept inverted hexes (cube_fallback):
   /// 0, 1 (around the inverted hexes) or 2 (then on all hexes).
   int cube_fallback_runs = 0;
+  /// Every run of the hex stage, in order: the first at the cell count asked for, then those of
+  /// regrid_cells while hexes stayed inverted; cells_factor is the kept one's.
+  std::vector<RegridRun> regrid_runs;
+  double cells_factor = 1;
+  double seconds_hex_stage = 0;  ///< all of its runs
 };
 
 /// @param surface  validated, outward, one component; `genus` its genus

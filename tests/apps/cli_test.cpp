@@ -273,6 +273,11 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(j["volume_map"]["inverted_tets"], 0);
   for (const char* key : {"min_scaled_jacobian", "mean_scaled_jacobian", "inverted", "hausdorff_relative"})
     EXPECT_TRUE(j["hex"].contains(key)) << key;
+  // One run of the hex stage, at the cells asked for: it left no hex inverted.
+  ASSERT_EQ(j["hex"]["regrid"]["runs"].size(), 1u);
+  EXPECT_EQ(j["hex"]["regrid"]["cells_factor"], 1.0);
+  EXPECT_EQ(j["hex"]["regrid"]["runs"][0]["hexes"], m.H.rows());
+  EXPECT_EQ(j["hex"]["regrid"]["runs"][0]["inverted"], 0);
   for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "surface_distance.vtp", "report.json"})
     EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
   EXPECT_NE(test::read_file(dir + "/keep/surface_distance.vtp").find("distance_to_hex_relative"), std::string::npos);

@@ -42,6 +42,37 @@ void summary(const std::string& name, const TriMesh& s, const HexPipelineResult&
             << r.volume.inverted_before << " -> " << r.volume.inverted_after << ", after quantization "
             << r.inverted_after_quantization << "), folded quad corners " << r.map_quad_untangling.folded_before
             << " on the map's boundary, " << r.folded_quad_corners << " at the end\n";
+  for (const RegridRun& g : r.regrid_runs)
+    std::cout << "  hex stage at " << g.cells_factor << " times the cells: "
+              << (g.failure.empty() ? std::to_string(g.hexes) + " hexes, " + std::to_string(g.inverted) + " inverted, min " +
+                                          std::to_string(g.min_scaled_jacobian) + ", mean " + std::to_string(g.mean_scaled_jacobian)
+                                    : "failed: " + g.failure)
+              << (g.cells_factor == r.cells_factor ? " (kept)" : "") << "\n";
+}
+
+// The runs of the hex stage (HexPipelineOptions::regrid_cells): the first at the cell count asked
+// for, another only after one that left hexes inverted or failed, and the one kept has the fewest
+// inverted hexes of them.
+void expect_regrid_runs_consistent(const HexPipelineResult& r) {
+  const auto& runs = r.regrid_runs;
+  ASSERT_FALSE(runs.empty());
+  EXPECT_EQ(runs[0].cells_factor, 1.0);
+  bool kept = false;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RegridRun& g = runs[i];
+    if (i + 1 < runs.size()) {
+      EXPECT_TRUE(!g.failure.empty() || g.inverted > 0) << "run " << i << " left none inverted";
+    }
+    if (!g.failure.empty()) continue;
+    EXPECT_GE(g.inverted, r.quality.inverted) << "run " << i;
+    if (g.cells_factor == r.cells_factor) {
+      kept = true;
+      EXPECT_EQ(g.hexes, r.quality.cells);
+      EXPECT_EQ(g.inverted, r.quality.inverted);
+      EXPECT_EQ(g.mean_scaled_jacobian, r.quality.mean);
+    }
+  }
+  EXPECT_TRUE(kept) << "no run at the kept cells factor " << r.cells_factor;
 }
 
 // The hex mesh fits the surface: its boundary vertices on it, its boundary near all of it, its
@@ -55,6 +86,7 @@ void expect_fits_the_surface(const TriMesh& s, const HexPipelineResult& r, doubl
   EXPECT_LE(r.last_unfolding_inverted[1], r.last_unfolding_inverted[0]);
   EXPECT_GE(r.last_unfolding_inverted[1], r.quality.inverted) << "the polish after them inverts no hex";
   EXPECT_EQ(r.last_unfoldings_kept > 0, r.last_unfolding_inverted[1] < r.last_unfolding_inverted[0]);
+  expect_regrid_runs_consistent(r);
 }
 
 TEST(HexPipeline, BoxGivesAPerfectGrid) {
@@ -183,6 +215,7 @@ void expect_valid_livesu_mesh(const LivesuRun& run) {
   EXPECT_EQ(r.quality.inverted, 0);
   EXPECT_LT(max_boundary_distance(r.hexes.hex, run.surface), 1e-6 * bounding_box_diagonal(run.surface.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(run.surface), 1.0, 0.03);  // measured 0.977 (block), 0.982 (cap)
+  expect_regrid_runs_consistent(r);
 }
 
 // Livesu et al.'s block: quantizing the polycube inverts 59 image tets; their whole untangling
@@ -207,6 +240,21 @@ TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
   EXPECT_GT(run.result.quality.mean, 0.7);  // measured 0.722
   EXPECT_GE(run.result.max_min_unfolding.inverted_before, 1);  // left by worst_hexes' pass
   EXPECT_EQ(run.result.max_min_unfolding.inverted_after, 0);
+}
+
+// Livesu et al.'s dragon at 10,225 cells kept 2 hexes inverted (-0.130) wherever its grid fell
+// there; at 0.95 times the cells none (HexPipelineOptions::regrid_cells). Its polycube (the
+// twisted one: the volume map of the other fails) has no block for the thin parts, whose volume
+// the hexes miss.
+TEST(HexPipeline, LivesuDragonRegridsToNoInvertedHex) {
+  POLYHEX_REQUIRE_SHARED();
+  const LivesuRun run = mesh_livesu("dragon", 14009);
+  const HexPipelineResult& r = run.result;
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.min, 0);  // measured 0.030 (hexcheck.py), 13,578 hexes
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, run.surface), 1e-6 * bounding_box_diagonal(run.surface.V));
+  EXPECT_GT(hex_volume(r.hexes.hex) / signed_volume(run.surface), 0.8);  // measured 0.855
+  expect_regrid_runs_consistent(r);
 }
 
 }  // namespace
