@@ -389,7 +389,6 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   // higher mean scaled Jacobian, are kept. Which hexes stay inverted depends on where the grid
   // falls on the map: livesu2015's armadillo (bench/peers.sh) keeps 2 at 21,850 cells, 0 at
   // 20,800 and 1 at 23,000; dragon 2 at 10,225, 0 at 9,700 and at 10,750.
-  const HexPipelineResult maps = opt.regrid_cells.empty() ? HexPipelineResult{} : r;
   std::vector<RegridRun> runs;
   auto run = [&](HexPipelineResult& into, double cells_factor) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -412,9 +411,9 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   bool have = run(r, 1.0);
   for (const double f : opt.regrid_cells) {
     if (have && r.quality.inverted == 0) break;
-    HexPipelineResult again;
-    again.surface = maps.surface;
-    again.volume = maps.volume;
+    HexPipelineResult again;  // the hex stage reads r.surface and r.volume and leaves them as they were
+    again.surface = r.surface;
+    again.volume = r.volume;
     if (!run(again, f)) continue;
     if (!have || again.quality.inverted < r.quality.inverted ||
         (again.quality.inverted == r.quality.inverted && again.quality.mean > r.quality.mean)) {
