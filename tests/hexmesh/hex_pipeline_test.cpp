@@ -209,12 +209,13 @@ LivesuRun mesh_livesu(const std::string& name, int published) {
   return run;
 }
 
-// No hex inverted, the boundary on the surface, the volume within 3%.
-void expect_valid_livesu_mesh(const LivesuRun& run) {
+// No hex inverted, the boundary on the surface, the volume within `volume_tolerance` (measured
+// 0.977 for block, 0.982 for cap, 0.855 for dragon).
+void expect_valid_livesu_mesh(const LivesuRun& run, double volume_tolerance = 0.03) {
   const HexPipelineResult& r = run.result;
   EXPECT_EQ(r.quality.inverted, 0);
   EXPECT_LT(max_boundary_distance(r.hexes.hex, run.surface), 1e-6 * bounding_box_diagonal(run.surface.V));
-  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(run.surface), 1.0, 0.03);  // measured 0.977 (block), 0.982 (cap)
+  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(run.surface), 1.0, volume_tolerance);
   expect_regrid_runs_consistent(r);
 }
 
@@ -249,12 +250,8 @@ TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
 TEST(HexPipeline, LivesuDragonRegridsToNoInvertedHex) {
   POLYHEX_REQUIRE_SHARED();
   const LivesuRun run = mesh_livesu("dragon", 14009);
-  const HexPipelineResult& r = run.result;
-  EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.min, 0);  // measured 0.030 (hexcheck.py), 13,578 hexes
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, run.surface), 1e-6 * bounding_box_diagonal(run.surface.V));
-  EXPECT_GT(hex_volume(r.hexes.hex) / signed_volume(run.surface), 0.8);  // measured 0.855
-  expect_regrid_runs_consistent(r);
+  expect_valid_livesu_mesh(run, 0.2);
+  EXPECT_GT(run.result.quality.min, 0);  // measured 0.030 (hexcheck.py), 13,578 hexes
 }
 
 }  // namespace
