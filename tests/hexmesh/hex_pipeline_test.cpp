@@ -243,10 +243,10 @@ TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
   EXPECT_EQ(run.result.max_min_unfolding.inverted_after, 0);
 }
 
-// Livesu et al.'s dragon at 10,225 cells kept 2 hexes inverted (-0.130) wherever its grid fell
-// there; at 0.95 times the cells none (HexPipelineOptions::regrid_cells). Its polycube (the
-// twisted one: the volume map of the other fails) has no block for the thin parts, whose volume
-// the hexes miss.
+// Livesu et al.'s dragon kept 2 hexes inverted (-0.130) on the grid of 10,225 cells and none on
+// that of 0.95 times as many (HexPipelineOptions::regrid_cells). Its volume is 0.855 of the
+// solid's: the volume map of its polycube without twisted corners keeps 760 tets inverted, and
+// the one with them, which it meshes, has area distortion 48.
 TEST(HexPipeline, LivesuDragonRegridsToNoInvertedHex) {
   POLYHEX_REQUIRE_SHARED();
   const LivesuRun run = mesh_livesu("dragon", 14009);
