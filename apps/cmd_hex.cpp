@@ -57,6 +57,16 @@ nlohmann::json quad_untangling_json(const QuadUntangling& u) {
 // -Wmaybe-uninitialized from inside std::vector).
 const HexPipelineOptions kDefaults;
 
+// Per axis the least and largest density of the grid quantized with (1 and 1 without --adaptive-grid).
+nlohmann::json adaptive_grid_json(const HexPipelineOptions& opt, const HexPipelineResult& r) {
+  nlohmann::json least = nlohmann::json::array(), largest = nlohmann::json::array();
+  for (const AxisDensity& d : r.grid_density) {
+    least.push_back(d.bins.empty() ? 1.0 : *std::min_element(d.bins.begin(), d.bins.end()));
+    largest.push_back(d.bins.empty() ? 1.0 : *std::max_element(d.bins.begin(), d.bins.end()));
+  }
+  return {{"enabled", opt.adaptive_grid}, {"least_density", least}, {"largest_density", largest}};
+}
+
 nlohmann::json regrid_json(const std::vector<RegridRun>& runs) {
   nlohmann::json out = nlohmann::json::array();
   for (const RegridRun& g : runs) {
@@ -87,7 +97,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double alpha = 1.0;
     int optimize_rounds = kDefaults.optimize_rounds;
     bool no_align = false, no_padding = false, cube_targets = false, no_sliding = false, strict_corners = false,
-         strict_inverted = false, no_regrid = false;
+         strict_inverted = false, no_regrid = false, adaptive_grid = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -105,6 +115,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_flag("--no-regrid", args->no_regrid,
                 "where hexes stay inverted, do not mesh again at 0.95 and 1.05 times the cell count (default: do, and keep "
                 "the mesh with the fewest inverted hexes)");
+  sub->add_flag("--adaptive-grid", args->adaptive_grid,
+                "more cells along each polycube axis where the map compresses the solid (its ears, horns), about as many "
+                "in all (default: cells of one size; bench/hex.md has both)");
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
   add_seed_dilation_option(sub, args->seed_dilation);
@@ -142,6 +155,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             if (args->cube_targets) opt.target = HexTarget::Cube;
             if (args->no_sliding) opt.sliding.rounds = 0;
             if (args->no_regrid) opt.regrid_cells.clear();
+            opt.adaptive_grid = args->adaptive_grid;
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;
@@ -259,7 +273,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                   {"max_min_unfolding",
                    {{"moves", r.max_min_unfolding.moves}, {"inverted_before", r.max_min_unfolding.inverted_before},
                     {"inverted_after", r.max_min_unfolding.inverted_after}, {"from_start", r.max_min_unfolded_from_start}}},
-                  {"regrid", {{"cells_factor", r.cells_factor}, {"runs", regrid_json(r.regrid_runs)}}}}},
+                  {"regrid", {{"cells_factor", r.cells_factor}, {"runs", regrid_json(r.regrid_runs)}}},
+                  {"adaptive_grid", adaptive_grid_json(opt, r)}}},
                 {"timings_s",
                  {{"polycube", r.surface.seconds_domain + r.surface.seconds_layout + r.surface.seconds_map},
                   {"domain_optimization", r.surface.seconds_domain_optimization},

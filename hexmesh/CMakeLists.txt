@@ -1,6 +1,7 @@
 add_library(polyhex_hexmesh
   hex_quality.cpp
   tet_locator.cpp
+  grid_density.cpp
   hex_extraction.cpp
   boundary_projection.cpp
   hex_optimization.cpp

@@ -7,6 +7,7 @@
 
 #include "core/axis.h"
 #include "core/error.h"
+#include "hexmesh/grid_density.h"
 #include "hexmesh/tet_locator.h"
 
 namespace polyhex {
@@ -14,8 +15,8 @@ namespace polyhex {
 Eigen::Vector3d Quantization::apply(const Eigen::Vector3d& x) const {
   Eigen::Vector3d q;
   for (int a = 0; a < 3; ++a) {
-    const auto& b = breaks[a];
-    const auto& t = ticks[a];
+    const auto& b = knots[a];
+    const auto& t = values[a];
     size_t i = static_cast<size_t>(std::upper_bound(b.begin(), b.end(), x[a]) - b.begin());
     i = std::clamp<size_t>(i, 1, b.size() - 1);
     const double s = (x[a] - b[i - 1]) / (b[i] - b[i - 1]);
@@ -30,7 +31,7 @@ Eigen::MatrixX3d Quantization::apply(const Eigen::MatrixX3d& X) const {
   return Y;
 }
 
-Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size) {
+Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size, const std::array<AxisDensity, 3>* density) {
   if (!(cell_size > 0)) throw InvalidInput("quantize: cell size must be positive");
   Quantization q;
   const double diag = bounding_box_diagonal(corners);
@@ -40,10 +41,25 @@ Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size) {
     for (double x : c)
       if (q.breaks[a].empty() || x - q.breaks[a].back() > 1e-12 * diag) q.breaks[a].push_back(x);
     if (q.breaks[a].size() < 2) throw MeshingError("quantize: the polycube is flat along an axis");
+    const std::vector<double>& b = q.breaks[a];
+    const AxisDensity* d = density ? &(*density)[static_cast<size_t>(a)] : nullptr;
     q.ticks[a] = {0};
-    for (size_t i = 1; i < q.breaks[a].size(); ++i)
-      q.ticks[a].push_back(q.ticks[a].back() +
-                           std::max(1, static_cast<int>(std::lround((q.breaks[a][i] - q.breaks[a][i - 1]) / cell_size))));
+    q.knots[a] = {b.front()};
+    q.values[a] = {0.0};
+    for (size_t i = 1; i < b.size(); ++i) {
+      const double length = d ? d->integral(b[i - 1], b[i]) : b[i] - b[i - 1];
+      const int cells = std::max(1, static_cast<int>(std::lround(length / cell_size)));
+      const int from = q.ticks[a].back();
+      if (d)  // the cells spread as the density's integral grows along the segment
+        for (double e : d->edges_within(b[i - 1], b[i])) {
+          if (e - q.knots[a].back() <= 1e-9 * diag || b[i] - e <= 1e-9 * diag) continue;
+          q.knots[a].push_back(e);
+          q.values[a].push_back(from + cells * d->integral(b[i - 1], e) / length);
+        }
+      q.ticks[a].push_back(from + cells);
+      q.knots[a].push_back(b[i]);
+      q.values[a].push_back(from + cells);
+    }
   }
   return q;
 }

@@ -8,18 +8,28 @@
 
 namespace polyhex {
 
+struct AxisDensity;
+
 /// Per-axis monotone piecewise-linear maps that send the sorted corner coordinates of a polycube
-/// to integers, each segment at least one cell, cell counts proportional to length.
+/// to integers, each segment at least one cell, cell counts proportional to length (or, with a
+/// density, to its integral).
 struct Quantization {
   std::array<std::vector<double>, 3> breaks;  ///< sorted distinct corner coordinates per axis
   std::array<std::vector<int>, 3> ticks;      ///< their integer images, increasing
+  /// The maps themselves: per axis the breaks and, with a density, its bin edges between them
+  /// (knots), and their images (the ticks at the breaks), both increasing.
+  std::array<std::vector<double>, 3> knots, values;
   Eigen::Vector3d apply(const Eigen::Vector3d& x) const;
   Eigen::MatrixX3d apply(const Eigen::MatrixX3d& X) const;
 };
 
 /// @param corners    #C x 3 polycube corners
 /// @param cell_size  target edge length of a hex in the corners' units (> 0)
-Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size);
+/// @param density    null, or per axis the cells per unit length relative to 1 / cell_size
+///                   (grid_density()): a segment between corner coordinates gets its integral over
+///                   cell_size cells (at least one), spread along it as the integral grows
+Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size,
+                      const std::array<AxisDensity, 3>* density = nullptr);
 
 /// Volume enclosed by a closed, outward quad surface (the polycube).
 double quad_volume(const Eigen::MatrixX3d& V, const Eigen::MatrixX4i& Q);

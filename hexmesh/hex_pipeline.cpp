@@ -21,7 +21,14 @@ namespace {
 void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const HexPipelineOptions& opt) {
   auto t = std::chrono::steady_clock::now();
   const auto& domain = r.surface.seed.domain;
-  r.quantization = quantize(r.surface.domain_V, h);
+  // With the adaptive grid, more cells where the map compresses the solid, at about the same count.
+  double cell = h;
+  r.grid_density = {};
+  if (opt.adaptive_grid) {
+    r.grid_density = grid_density(r.volume.tets, r.volume.image, h, opt.grid_density);
+    cell = h * std::cbrt(density_volume_factor(r.volume.tets, r.volume.image, r.grid_density));
+  }
+  r.quantization = quantize(r.surface.domain_V, cell, opt.adaptive_grid ? &r.grid_density : nullptr);
   const Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V).array().round().matrix();
   r.quantized_image = r.quantization.apply(r.volume.image);
   r.inverted_after_quantization = count_inverted(r.volume.tets, r.quantized_image);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hexmesh/grid_density.h"
 #include "hexmesh/hex_extraction.h"
 #include "hexmesh/hex_optimization.h"
 #include "hexmesh/hex_quality.h"
@@ -45,6 +46,16 @@ inline VolumeMapOptions lenient_volume() {
   v.untangle.max_fold_free_outer = 4;
   v.untangle.max_inner_folded = 100;
   return v;
+}
+
+/// The grid density of --adaptive-grid: only the bins that the map compresses more than 1.3 times
+/// the mean get more cells, at most twice the mean (without the floor and at 3, bunny's Hausdorff
+/// distance fell to 0.0282 of the diagonal, but rockerarm's mean to 0.789 and armadillo's to 0.763).
+inline GridDensityOptions adaptive_grid_density() {
+  GridDensityOptions g;
+  g.floor = 1.3;
+  g.max_ratio = 2;
+  return g;
 }
 
 struct HexPipelineOptions {
@@ -125,6 +136,15 @@ struct HexPipelineOptions {
   /// roots, with `size` too), in order, until a mesh keeps none; of the meshes made, the one with
   /// the fewest inverted hexes (then the higher mean scaled Jacobian) is kept (empty: no rerun).
   std::vector<double> regrid_cells = {0.95, 1.05};
+  /// --adaptive-grid: the polycube quantized with grid_density() (its options `grid_density`):
+  /// more cells along each axis where the map compresses the solid, at about the same count.
+  /// Measured at 20,000 cells (bench/hex.md; min / mean scaled Jacobian / Hausdorff over the
+  /// diagonal, without -> with): bunny 0.080 / 0.920 / 0.0502 -> 0.090 / 0.921 / 0.0367 (its ears),
+  /// goathead 0.093 / 0.878 / 0.0831 -> 0.103 / 0.907 / 0.0837, rockerarm 0.056 / 0.828 -> 0.086 /
+  /// 0.830; but spot 0.301 -> 0.245, Max-Planck 0.322 -> 0.300, armadillo 0.070 / 0.792 -> 0.045 /
+  /// 0.787, two-torus 0.403 -> 0.378 (the others' means within 0.003): not the default.
+  bool adaptive_grid = false;
+  GridDensityOptions grid_density = adaptive_grid_density();
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.
   double fidelity_tolerance = 0.005;
@@ -148,6 +168,7 @@ struct HexPipelineResult {
   PolycubeMap surface;
   VolumeMap volume;               ///< tets of the solid and their images on the polycube
   Quantization quantization;
+  std::array<AxisDensity, 3> grid_density;  ///< with HexPipelineOptions::adaptive_grid, the densities it was quantized with
   Eigen::MatrixX3d quantized_image;  ///< #volume.tets.V images in quantized (integer grid) units
   int inverted_after_quantization = 0;  ///< image tets inverted by the quantization, before untangling them
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)

@@ -25,7 +25,7 @@ polyhex_test(io_tests
           io/real_meshes_test.cpp
   LIBS polyhex::io VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
 polyhex_test(hexmesh_tests
-  SOURCES hexmesh/hex_quality_test.cpp hexmesh/hex_extraction_test.cpp hexmesh/hex_optimization_test.cpp hexmesh/surface_fidelity_test.cpp
+  SOURCES hexmesh/hex_quality_test.cpp hexmesh/hex_extraction_test.cpp hexmesh/grid_density_test.cpp hexmesh/hex_optimization_test.cpp hexmesh/surface_fidelity_test.cpp
           hexmesh/boundary_projection_test.cpp hexmesh/quad_smoothing_test.cpp hexmesh/quad_untangling_test.cpp
           hexmesh/hex_pipeline_test.cpp
   LIBS polyhex::hexmesh polyhex::examples VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)

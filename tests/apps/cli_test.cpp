@@ -278,6 +278,9 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(j["hex"]["regrid"]["cells_factor"], 1.0);
   EXPECT_EQ(j["hex"]["regrid"]["runs"][0]["hexes"], m.H.rows());
   EXPECT_EQ(j["hex"]["regrid"]["runs"][0]["inverted"], 0);
+  // Cells of one size unless --adaptive-grid.
+  EXPECT_EQ(j["hex"]["adaptive_grid"]["enabled"], false);
+  EXPECT_EQ(j["hex"]["adaptive_grid"]["largest_density"], nlohmann::json::array({1.0, 1.0, 1.0}));
   for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "surface_distance.vtp", "report.json"})
     EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
   EXPECT_NE(test::read_file(dir + "/keep/surface_distance.vtp").find("distance_to_hex_relative"), std::string::npos);

@@ -191,6 +191,38 @@ TEST(HexPipeline, BunnyHasNoInvertedHex) {
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.984
 }
 
+// bunny at 10,000 cells with the adaptive grid: more cells where the map compresses its ears
+// brings the hex boundary closer to their tips. Measured 12,332 hexes, min / mean scaled Jacobian
+// 0.059 / 0.905, Hausdorff 0.0463 of the diagonal, far area 0.075; with cells of one size 12,498,
+// 0.051 / 0.904, 0.0593, 0.090.
+TEST(HexPipeline, AdaptiveGridBringsBunnysEarsCloser) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("bunny.obj"));
+  HexPipelineOptions opt;
+  opt.cells = 10000;
+  opt.adaptive_grid = true;
+  const HexPipelineResult r = hex_pipeline(s, 0, opt);
+  summary("bunny, adaptive grid", s, r);
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.mean, 0.88);
+  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+  EXPECT_LT(r.hausdorff_relative, 0.053);
+  EXPECT_LT(r.fidelity.far_area_fraction, 0.083);
+  EXPECT_NEAR(r.quality.cells, 12498, 0.05 * 12498) << "about as many hexes as the uniform grid";
+  // Some bins of the densities refine (the ears), none beyond the clamp, and the corners
+  // quantized onto integers as before.
+  double largest = 0;
+  for (const AxisDensity& d : r.grid_density)
+    for (double v : d.bins) {
+      largest = std::max(largest, v);
+      EXPECT_GT(v, 0);
+    }
+  EXPECT_GT(largest, 1.2);
+  const Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V);
+  EXPECT_LT((corners - corners.array().round().matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  expect_regrid_runs_consistent(r);
+}
+
 // The boundary of Livesu et al.'s published polycube hex mesh NAME, meshed as bench/peers.sh
 // does: at about 1.37 times fewer cells than its `published` hexes (padding adds about that).
 struct LivesuRun {
