@@ -34,6 +34,16 @@ struct HexMesh {
 double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                          const Eigen::Vector3d& d);
 
+/// The edges of tet t of (X, T) from its vertex 0, as columns (X: positions row by row, #V x 3):
+/// its determinant is 6 times the tet's signed volume.
+template <class Positions>
+Eigen::Matrix3d tet_edge_matrix(const Positions& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
+  Eigen::Matrix3d E;
+  const Eigen::Vector3d p0 = X.row(T(t, 0));
+  for (int k = 0; k < 3; ++k) E.col(k) = X.row(T(t, k + 1)).transpose() - p0;
+  return E;
+}
+
 /// tet_signed_volume() over the cube of the tet's longest edge (0 for a point): 1/(6 sqrt 2) for a
 /// regular tet, about 0 for a sliver; the scale-free flatness test of the volume stage.
 double tet_relative_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,

@@ -8,13 +8,6 @@
 namespace polyhex {
 namespace {
 
-// Edges from vertex 0 as columns.
-Eigen::Matrix3d edges(const Eigen::MatrixX3d& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
-  Eigen::Matrix3d E;
-  for (int k = 0; k < 3; ++k) E.col(k) = (X.row(T(t, k + 1)) - X.row(T(t, 0))).transpose();
-  return E;
-}
-
 int bin_of(const AxisDensity& d, double x) {
   const int n = static_cast<int>(d.bins.size());
   const int b = static_cast<int>(std::floor((x - d.lo) / (d.hi - d.lo) * n));
@@ -58,13 +51,13 @@ std::array<AxisDensity, 3> grid_density(const TetMesh& tets, const Eigen::Matrix
   Eigen::VectorXd weight(n);
   Eigen::MatrixX3d centre(n, 3), stretch(n, 3);
   for (Eigen::Index t = 0; t < n; ++t) {
-    const Eigen::Matrix3d U = edges(image, tets.T, t);
+    const Eigen::Matrix3d U = tet_edge_matrix(image, tets.T, t);
     const double det = U.determinant();
     weight[t] = det > 0 ? det / 6 : 0;  // inverted or flat image tets say nothing about the spacing
     centre.row(t) = 0.25 * (image.row(tets.T(t, 0)) + image.row(tets.T(t, 1)) + image.row(tets.T(t, 2)) +
                             image.row(tets.T(t, 3)));
     if (det > 0)
-      stretch.row(t) = (edges(tets.V, tets.T, t) * U.inverse()).colwise().norm();
+      stretch.row(t) = (tet_edge_matrix(tets.V, tets.T, t) * U.inverse()).colwise().norm();
     else
       stretch.row(t).setOnes();
   }
@@ -116,7 +109,7 @@ std::array<AxisDensity, 3> grid_density(const TetMesh& tets, const Eigen::Matrix
 double density_volume_factor(const TetMesh& tets, const Eigen::MatrixX3d& image, const std::array<AxisDensity, 3>& density) {
   double sum = 0, total = 0;
   for (Eigen::Index t = 0; t < tets.T.rows(); ++t) {
-    const double det = edges(image, tets.T, t).determinant();
+    const double det = tet_edge_matrix(image, tets.T, t).determinant();
     if (det <= 0) continue;
     const Eigen::RowVector3d c = 0.25 * (image.row(tets.T(t, 0)) + image.row(tets.T(t, 1)) + image.row(tets.T(t, 2)) +
                                          image.row(tets.T(t, 3)));

@@ -42,14 +42,6 @@ double untangle_next_eps(double E, double E_prev, double min_det, double eps, do
 
 namespace {
 
-template <class Positions>
-Eigen::Matrix3d edge_matrix(const Positions& X, const Eigen::MatrixX4i& T, Eigen::Index t) {
-  Eigen::Matrix3d E;
-  const Eigen::Vector3d p0 = X.row(T(t, 0));
-  for (int k = 0; k < 3; ++k) E.col(k) = X.row(T(t, k + 1)).transpose() - p0;
-  return E;
-}
-
 void check_inputs(const TetMesh& mesh, const Eigen::MatrixX3d& image) {
   if (image.rows() != mesh.V.rows())
     throw InvalidInput("untangle: image has " + std::to_string(image.rows()) + " rows for " +
@@ -72,7 +64,7 @@ BarrierReference make_reference(const TetMesh& mesh, const Eigen::MatrixX3d& ima
   std::vector<double> vol(static_cast<size_t>(n));
   double total = 0;
   for (Eigen::Index t = 0; t < n; ++t) {
-    const Eigen::Matrix3d E = edge_matrix(mesh.V, mesh.T, t);
+    const Eigen::Matrix3d E = tet_edge_matrix(mesh.V, mesh.T, t);
     const double v = E.determinant() / 6;
     if (!(v > 0)) throw InvalidInput("untangle: reference tet " + std::to_string(t) + " has non-positive volume");
     R[static_cast<size_t>(t)] = opt.reference == ReferenceShape::Input ? E : std::cbrt(v / kRegularVolume) * regular;
@@ -152,7 +144,7 @@ UntangleResult run(const Eigen::MatrixX4i& T, const BarrierReference& ref, const
   if (!(opt.initial_eps > 0)) {
     std::vector<double> negative;
     for (Eigen::Index t = 0; t < T.rows(); ++t) {
-      const double D = (edge_matrix(X, T, t) * ref.Rinv[static_cast<size_t>(t)]).determinant();
+      const double D = (tet_edge_matrix(X, T, t) * ref.Rinv[static_cast<size_t>(t)]).determinant();
       if (D <= 0) negative.push_back(D);
     }
     eps = untangle_initial_eps(negative);
@@ -249,7 +241,7 @@ UntangleResult untangle_near_inverted(const TetMesh& mesh, const Eigen::MatrixX3
     if (!near[static_cast<size_t>(v)]) near[static_cast<size_t>(v)] = 1, into.push_back(v);
   };
   for (Eigen::Index t = 0; t < nt; ++t)
-    if (edge_matrix(image, mesh.T, t).determinant() <= 0)
+    if (tet_edge_matrix(image, mesh.T, t).determinant() <= 0)
       for (int k = 0; k < 4; ++k) reach(mesh.T(t, k), front);
   for (int r = 0; r < rings && !front.empty(); ++r) {
     std::vector<int> next;
@@ -346,7 +338,7 @@ UntangleResult untangle(const Eigen::MatrixX4i& tets, const std::vector<Eigen::M
     const double v = reference[static_cast<size_t>(t)].determinant() / 6;
     if (!(v > 0)) throw InvalidInput("untangle: reference " + std::to_string(t) + " has non-positive volume");
     total += v;
-    image_volume += edge_matrix(image, tets, t).determinant() / 6;
+    image_volume += tet_edge_matrix(image, tets, t).determinant() / 6;
   }
   const double s = opt.normalize_volume && image_volume > 0 ? std::cbrt(image_volume / total) : 1.0;
   for (size_t t = 0; t < static_cast<size_t>(n); ++t) {

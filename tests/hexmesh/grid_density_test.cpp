@@ -37,21 +37,31 @@ TEST(GridDensity, AnAffineMapHasUniformDensity) {
 }
 
 // tet_grid(8) with x beyond 4 compressed 4 times in the image: the solid is 4 times as long per
-// unit of image there.
-Eigen::MatrixX3d compressed_image(const TetMesh& tets) {
-  Eigen::MatrixX3d image = tets.V;
-  for (Eigen::Index v = 0; v < image.rows(); ++v)
-    if (image(v, 0) > 4) image(v, 0) = 4 + (image(v, 0) - 4) / 4;
-  return image;
-}
+// unit of image there. Densities unsmoothed, on bins of 0.5 image units: 8 over [0, 4], 2 over
+// [4, 5].
+struct CompressedBox {
+  TetMesh tets = test::tet_grid(8);
+  Eigen::MatrixX3d image = compressed(tets.V);
+  GridDensityOptions opt = unsmoothed();
+  static Eigen::MatrixX3d compressed(Eigen::MatrixX3d X) {
+    for (Eigen::Index v = 0; v < X.rows(); ++v)
+      if (X(v, 0) > 4) X(v, 0) = 4 + (X(v, 0) - 4) / 4;
+    return X;
+  }
+  static GridDensityOptions unsmoothed() {
+    GridDensityOptions o;
+    o.smoothing = 0;
+    o.bin = 0.5;
+    return o;
+  }
+};
 
 TEST(GridDensity, FollowsTheCompressionOfTheMap) {
-  const TetMesh tets = test::tet_grid(8);
-  const Eigen::MatrixX3d image = compressed_image(tets);
-  GridDensityOptions opt;
-  opt.smoothing = 0;
+  CompressedBox box;
+  const TetMesh& tets = box.tets;
+  const Eigen::MatrixX3d& image = box.image;
+  GridDensityOptions& opt = box.opt;
   opt.max_ratio = 100;
-  opt.bin = 0.5;  // bins of 0.5 image units: 8 over [0, 4], 2 over [4, 5]
   const auto density = grid_density(tets, image, 1.0, opt);
   const AxisDensity& x = density[0];
   ASSERT_EQ(x.bins.size(), 10u);
@@ -72,12 +82,10 @@ TEST(GridDensity, FollowsTheCompressionOfTheMap) {
 }
 
 TEST(GridDensity, QuantizedWithItTheGridIsUniformInTheSolid) {
-  const TetMesh tets = test::tet_grid(8);
-  const Eigen::MatrixX3d image = compressed_image(tets);
-  GridDensityOptions opt;
-  opt.smoothing = 0;
-  opt.bin = 0.5;
-  const auto density = grid_density(tets, image, 1.0, opt);
+  const CompressedBox box;
+  const TetMesh& tets = box.tets;
+  const Eigen::MatrixX3d& image = box.image;
+  const auto density = grid_density(tets, image, 1.0, box.opt);
   // The polycube is the image's box with a corner where the compression starts.
   Eigen::MatrixX3d corners(3, 3);
   corners << 0, 0, 0, 4, 4, 4, 5, 8, 8;
