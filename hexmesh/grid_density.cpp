@@ -76,7 +76,7 @@ std::array<AxisDensity, 3> grid_density(const TetMesh& tets, const Eigen::Matrix
       sum[b] += weight[t] * std::pow(stretch(t, a), opt.power);
       mass[b] += weight[t];
     }
-    // Empty bins take the nearest filled one's value.
+    // Empty bins take the next filled one's value (the last one's beyond it).
     int last = -1;
     for (int b = 0; b < bins; ++b)
       if (mass[static_cast<size_t>(b)] > 0) {

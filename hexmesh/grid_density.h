@@ -32,8 +32,8 @@ struct GridDensityOptions {
 /// of |dX / du_a| over the tets whose image centroid lies in the bin, X the solid and u the
 /// polycube (the norm of column a of the Jacobian of the map from each image tet back to its
 /// tet: the solid's length per unit of polycube length along a), smoothed, clamped, and scaled
-/// so that its mean over the image, weighted by image volume, is 1. Empty bins take their
-/// neighbours' values. A grid spaced by it puts more cells where the polycube map compresses
+/// so that its mean over the image, weighted by image volume, is 1. Empty bins take the next
+/// filled bin's value (the last one's beyond it). A grid spaced by it puts more cells where the polycube map compresses
 /// the solid (quantize()).
 /// @param image      #tets.V x 3, the polycube image of every vertex
 /// @param cell_size  the grid's cell size in polycube units (> 0)
