@@ -102,6 +102,10 @@ std::array<AxisDensity, 3> grid_density(const TetMesh& tets, const Eigen::Matrix
     for (double& v : d.bins) v = std::clamp(std::max(v, opt.floor * m), m / opt.max_ratio, m * opt.max_ratio);
     const double scale = 1 / mean();
     for (double& v : d.bins) v *= scale;
+    // Uniform (every bin floored, or an affine map): exactly 1, so that quantize() spaces the
+    // axis as without a density, bit for bit.
+    const auto [low, high] = std::minmax_element(d.bins.begin(), d.bins.end());
+    if (*high - *low <= 1e-12 * *high) d.bins.assign(d.bins.size(), 1.0);
   }
   return out;
 }

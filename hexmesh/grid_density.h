@@ -33,7 +33,8 @@ struct GridDensityOptions {
 /// polycube (the norm of column a of the Jacobian of the map from each image tet back to its
 /// tet: the solid's length per unit of polycube length along a), smoothed, clamped, and scaled
 /// so that its mean over the image, weighted by image volume, is 1. Empty bins take the next
-/// filled bin's value (the last one's beyond it). A grid spaced by it puts more cells where the polycube map compresses
+/// filled bin's value (the last one's beyond it). An axis whose bins come out equal (to 1e-12)
+/// gets exactly 1 in every bin. A grid spaced by it puts more cells where the polycube map compresses
 /// the solid (quantize()).
 /// @param image      #tets.V x 3, the polycube image of every vertex
 /// @param cell_size  the grid's cell size in polycube units (> 0)

@@ -42,7 +42,9 @@ Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size, const s
       if (q.breaks[a].empty() || x - q.breaks[a].back() > 1e-12 * diag) q.breaks[a].push_back(x);
     if (q.breaks[a].size() < 2) throw MeshingError("quantize: the polycube is flat along an axis");
     const std::vector<double>& b = q.breaks[a];
+    // A uniform density spaces the axis as none does (and bit for bit so).
     const AxisDensity* d = density ? &(*density)[static_cast<size_t>(a)] : nullptr;
+    if (d && std::all_of(d->bins.begin(), d->bins.end(), [&](double v) { return v == d->bins.front(); })) d = nullptr;
     q.ticks[a] = {0};
     q.knots[a] = {b.front()};
     q.values[a] = {0.0};

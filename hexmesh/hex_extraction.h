@@ -27,7 +27,8 @@ struct Quantization {
 /// @param cell_size  target edge length of a hex in the corners' units (> 0)
 /// @param density    null, or per axis the cells per unit length relative to 1 / cell_size
 ///                   (grid_density()): a segment between corner coordinates gets its integral over
-///                   cell_size cells (at least one), spread along it as the integral grows
+///                   cell_size cells (at least one), spread along it as the integral grows; an
+///                   axis whose bins are all equal is spaced as without a density
 Quantization quantize(const Eigen::MatrixX3d& corners, double cell_size,
                       const std::array<AxisDensity, 3>* density = nullptr);
 

@@ -31,9 +31,16 @@ TEST(GridDensity, AnAffineMapHasUniformDensity) {
   const auto density = grid_density(tets, image, 1.0);
   for (const AxisDensity& d : density) {
     EXPECT_EQ(d.bins.size(), static_cast<size_t>(std::lround(d.hi - d.lo)));  // bins of one cell
-    for (double v : d.bins) EXPECT_NEAR(v, 1, 1e-12);
+    for (double v : d.bins) EXPECT_EQ(v, 1.0);  // exactly
   }
-  EXPECT_NEAR(density_volume_factor(tets, image, density), 1, 1e-12);
+  EXPECT_EQ(density_volume_factor(tets, image, density), 1.0);
+  // A uniform density quantizes as none does, bit for bit.
+  const Eigen::MatrixX3d corners = image.topRows(image.rows() / 2);
+  const Quantization with = quantize(corners, 0.7, &density), without = quantize(corners, 0.7);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(with.knots[static_cast<size_t>(a)], without.knots[static_cast<size_t>(a)]);
+    EXPECT_EQ(with.values[static_cast<size_t>(a)], without.values[static_cast<size_t>(a)]);
+  }
 }
 
 // tet_grid(8) with x beyond 4 compressed 4 times in the image: the solid is 4 times as long per
