@@ -64,7 +64,11 @@ nlohmann::json adaptive_grid_json(const HexPipelineOptions& opt, const HexPipeli
     least.push_back(d.bins.empty() ? 1.0 : *std::min_element(d.bins.begin(), d.bins.end()));
     largest.push_back(d.bins.empty() ? 1.0 : *std::max_element(d.bins.begin(), d.bins.end()));
   }
-  return {{"enabled", opt.adaptive_grid}, {"least_density", least}, {"largest_density", largest}};
+  return {{"enabled", opt.adaptive_grid},
+          {"least_density", least},
+          {"largest_density", largest},
+          {"fell_back_to_uniform", !r.adaptive_grid_fallback.empty()},
+          {"fallback_reason", r.adaptive_grid_fallback}};
 }
 
 nlohmann::json regrid_json(const std::vector<RegridRun>& runs) {
@@ -188,6 +192,8 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             if (r.surface.seed.domain.V.rows() > args->corners)
               progress.warn("no polycube within " + std::to_string(args->corners) + " corners; the one with the fewest (" +
                             std::to_string(r.surface.seed.domain.V.rows()) + ") is used (--strict-corners to fail instead)");
+            if (!r.adaptive_grid_fallback.empty())
+              progress.warn("--adaptive-grid: " + r.adaptive_grid_fallback + "; the grid of cells of one size is used");
             if (r.volume.inverted_after > 0)
               progress.warn(std::to_string(r.volume.inverted_after) + " of " + std::to_string(r.volume.tets.T.rows()) +
                             " image tets of the volume map stay inverted (see the hex quality report)");

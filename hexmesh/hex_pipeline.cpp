@@ -17,19 +17,14 @@
 namespace polyhex {
 namespace {
 
-// From the quantization on, at cell size h: r.surface and r.volume are set, the rest is filled.
-void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const HexPipelineOptions& opt) {
-  auto t = std::chrono::steady_clock::now();
-  const auto& domain = r.surface.seed.domain;
-  // With the adaptive grid, more cells where the map compresses the solid, at about the same count.
-  double cell = h;
-  r.grid_density = {};
-  if (opt.adaptive_grid) {
-    r.grid_density = grid_density(r.volume.tets, r.volume.image, h, opt.grid_density);
-    cell = h * std::cbrt(density_volume_factor(r.volume.tets, r.volume.image, r.grid_density));
-  }
-  r.quantization = quantize(r.surface.domain_V, cell, opt.adaptive_grid ? &r.grid_density : nullptr);
-  const Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V).array().round().matrix();
+// Quantizes r.surface's polycube and r.volume's image at cell size `cell` (with `density`: the
+// adaptive grid's), untangling the image tets that inverts: sets r.quantization, r.quantized_image
+// and r.inverted_after_quantization, and returns the polycube's corners on the integer grid.
+// Throws MeshingError where more image tets stay inverted than the volume map was allowed.
+Eigen::MatrixX3d quantize_polycube(HexPipelineResult& r, double cell, const std::array<AxisDensity, 3>* density,
+                                   const HexPipelineOptions& opt) {
+  r.quantization = quantize(r.surface.domain_V, cell, density);
+  Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V).array().round().matrix();
   r.quantized_image = r.quantization.apply(r.volume.image);
   r.inverted_after_quantization = count_inverted(r.volume.tets, r.quantized_image);
   if (r.inverted_after_quantization > 0) {
@@ -55,6 +50,33 @@ void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const Hex
                          std::to_string(r.volume.inverted_after) + " before)");
     r.quantized_image = u.image;
   }
+  return corners;
+}
+
+// From the quantization on, at cell size h: r.surface and r.volume are set, the rest is filled.
+void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const HexPipelineOptions& opt) {
+  auto t = std::chrono::steady_clock::now();
+  const auto& domain = r.surface.seed.domain;
+  // With the adaptive grid, more cells where the map compresses the solid, at about the same count.
+  // Its warped quantization can invert image tets that the untangling does not recover where the
+  // uniform one's are recovered (livesu2015's dragon at 10,225 cells: 60 stay inverted, 59
+  // allowed, on all three grids): the uniform grid is taken then.
+  r.grid_density = {};
+  r.adaptive_grid_fallback.clear();
+  Eigen::MatrixX3d corners;
+  bool quantized = false;
+  if (opt.adaptive_grid) {
+    r.grid_density = grid_density(r.volume.tets, r.volume.image, h, opt.grid_density);
+    const double cell = h * std::cbrt(density_volume_factor(r.volume.tets, r.volume.image, r.grid_density));
+    try {
+      corners = quantize_polycube(r, cell, &r.grid_density, opt);
+      quantized = true;
+    } catch (const MeshingError& e) {
+      r.adaptive_grid_fallback = e.what();
+      r.grid_density = {};
+    }
+  }
+  if (!quantized) corners = quantize_polycube(r, h, nullptr, opt);
   r.seconds_quantize = seconds_since(t);
 
   t = std::chrono::steady_clock::now();

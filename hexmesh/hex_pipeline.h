@@ -143,7 +143,9 @@ struct HexPipelineOptions {
   /// ears), goathead 0.093 / 0.878 -> 0.095 / 0.924, horse 0.890 -> 0.902, rockerarm 0.056 / 0.828
   /// -> 0.086 / 0.830, two-torus 0.403 -> 0.427; but armadillo 0.070 / 0.792 -> 0.045 / 0.787,
   /// 3holes 0.460 -> 0.445, Max-Planck 0.322 -> 0.312 (round-off alone moves the minimum by a few
-  /// hundredths and goathead's mean by 0.017, bench/hex.md): not the default yet.
+  /// hundredths and goathead's mean by 0.017, bench/hex.md): not the default yet. Where its
+  /// quantization leaves more image tets inverted than allowed, the uniform grid is taken
+  /// (HexPipelineResult::adaptive_grid_fallback).
   bool adaptive_grid = false;
   GridDensityOptions grid_density = adaptive_grid_density();
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
@@ -170,6 +172,9 @@ struct HexPipelineResult {
   VolumeMap volume;               ///< tets of the solid and their images on the polycube
   Quantization quantization;
   std::array<AxisDensity, 3> grid_density;  ///< with HexPipelineOptions::adaptive_grid, the densities it was quantized with
+  /// With HexPipelineOptions::adaptive_grid, why its quantization failed where the uniform grid was
+  /// taken instead (grid_density then empty); empty where it did not fail.
+  std::string adaptive_grid_fallback;
   Eigen::MatrixX3d quantized_image;  ///< #volume.tets.V images in quantized (integer grid) units
   int inverted_after_quantization = 0;  ///< image tets inverted by the quantization, before untangling them
   HexExtraction hexes;            ///< hexes.hex is the final mesh (padded and smoothed)

@@ -281,6 +281,7 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   // Cells of one size unless --adaptive-grid.
   EXPECT_EQ(j["hex"]["adaptive_grid"]["enabled"], false);
   EXPECT_EQ(j["hex"]["adaptive_grid"]["largest_density"], nlohmann::json::array({1.0, 1.0, 1.0}));
+  EXPECT_EQ(j["hex"]["adaptive_grid"]["fell_back_to_uniform"], false);
   for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "surface_distance.vtp", "report.json"})
     EXPECT_TRUE(fs::exists(dir + "/keep/" + f)) << f;
   EXPECT_NE(test::read_file(dir + "/keep/surface_distance.vtp").find("distance_to_hex_relative"), std::string::npos);

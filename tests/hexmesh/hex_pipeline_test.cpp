@@ -229,12 +229,15 @@ struct LivesuRun {
   TriMesh surface;
   HexPipelineResult result;
 };
-LivesuRun mesh_livesu(const std::string& name, int published) {
+// (The options by const reference and a named default: a temporary HexPipelineOptions drew GCC
+// 12's -Wmaybe-uninitialized from inside std::vector.)
+const HexPipelineOptions kDefaultOptions;
+LivesuRun mesh_livesu(const std::string& name, int published, const HexPipelineOptions& options = kDefaultOptions) {
+  HexPipelineOptions opt = options;
   SurfaceReport report;
   LivesuRun run;
   run.surface = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/" + name + "-boundary.off"), name,
                                   &report);
-  HexPipelineOptions opt;
   opt.cells = published * 100 / 137;
   run.result = hex_pipeline(run.surface, report.genus[0], opt);
   summary(name, run.surface, run.result);
@@ -278,12 +281,22 @@ TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
 // Livesu et al.'s dragon kept 2 hexes inverted (-0.130) on the grid of 10,225 cells and none on
 // that of 0.95 times as many (HexPipelineOptions::regrid_cells). Its volume is 0.855 of the
 // solid's: the volume map of its polycube without twisted corners keeps 760 tets inverted, and
-// the one with them, which it meshes, has area distortion 48.
-TEST(HexPipeline, LivesuDragonRegridsToNoInvertedHex) {
+// the one with them, which it meshes, has area distortion 48. With the adaptive grid its
+// quantization leaves 72 image tets inverted (59 allowed) on both grids, and the uniform grid is
+// taken: the same hexes.
+TEST(HexPipeline, LivesuDragonFallsBackToTheUniformGridAndRegridsToNoInvertedHex) {
   POLYHEX_REQUIRE_SHARED();
-  const LivesuRun run = mesh_livesu("dragon", 14009);
+  HexPipelineOptions opt;
+  opt.adaptive_grid = true;
+  const LivesuRun run = mesh_livesu("dragon", 14009, opt);
   expect_valid_livesu_mesh(run, 0.2);
   EXPECT_GT(run.result.quality.min, 0);  // measured 0.030 (hexcheck.py), 13,578 hexes
+  EXPECT_NE(run.result.adaptive_grid_fallback.find("image tets stay inverted after quantizing"), std::string::npos)
+      << run.result.adaptive_grid_fallback;
+  for (const AxisDensity& d : run.result.grid_density) EXPECT_TRUE(d.bins.empty()) << "the uniform grid's";
+  ASSERT_EQ(run.result.regrid_runs.size(), 2u);
+  EXPECT_EQ(run.result.regrid_runs[0].inverted, 2);  // as without the adaptive grid
+  EXPECT_EQ(run.result.regrid_runs[1].inverted, 0);
 }
 
 }  // namespace
