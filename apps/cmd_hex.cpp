@@ -101,7 +101,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
     double alpha = 1.0;
     int optimize_rounds = kDefaults.optimize_rounds;
     bool no_align = false, no_padding = false, cube_targets = false, no_sliding = false, strict_corners = false,
-         strict_inverted = false, no_regrid = false, adaptive_grid = false;
+         strict_inverted = false, no_regrid = false, uniform_grid = false, adaptive_grid = false;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("SURFACE", args->path, "closed surface (.obj .off .stl .ply)")->required();
@@ -119,9 +119,11 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_flag("--no-regrid", args->no_regrid,
                 "where hexes stay inverted, do not mesh again at 0.95 and 1.05 times the cell count (default: do, and keep "
                 "the mesh with the fewest inverted hexes)");
-  sub->add_flag("--adaptive-grid", args->adaptive_grid,
-                "more cells along each polycube axis where the map compresses the solid (its ears, horns), about as many "
-                "in all (default: cells of one size; bench/hex.md has both)");
+  auto* uniform = sub->add_flag("--uniform-grid", args->uniform_grid,
+                                "cells of one size along each polycube axis (default: more where the map compresses the "
+                                "solid, its ears and horns, about as many in all; bench/hex.md has both)");
+  sub->add_flag("--adaptive-grid", args->adaptive_grid, "the default grid (it had to be asked for before; kept for the scripts that do)")
+      ->excludes(uniform);
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
   add_seed_dilation_option(sub, args->seed_dilation);
@@ -159,7 +161,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             if (args->cube_targets) opt.target = HexTarget::Cube;
             if (args->no_sliding) opt.sliding.rounds = 0;
             if (args->no_regrid) opt.regrid_cells.clear();
-            opt.adaptive_grid = args->adaptive_grid;
+            opt.adaptive_grid = !args->uniform_grid;
             opt.alpha = args->alpha;
             opt.optimize_rounds = args->optimize_rounds;
             opt.volume.untangle.max_seconds = args->untangle_seconds;

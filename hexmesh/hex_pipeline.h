@@ -136,17 +136,17 @@ struct HexPipelineOptions {
   /// roots, with `size` too), in order, until a mesh keeps none; of the meshes made, the one with
   /// the fewest inverted hexes (then the higher mean scaled Jacobian) is kept (empty: no rerun).
   std::vector<double> regrid_cells = {0.95, 1.05};
-  /// --adaptive-grid: the polycube quantized with grid_density() (its options `grid_density`):
-  /// more cells along each axis where the map compresses the solid, at about the same count.
-  /// Measured at 20,000 cells (bench/hex.md, a2143e4; min / mean scaled Jacobian / Hausdorff over
-  /// the diagonal, without -> with): bunny 0.080 / 0.920 / 0.0502 -> 0.090 / 0.921 / 0.0367 (its
-  /// ears), goathead 0.093 / 0.878 -> 0.095 / 0.924, horse 0.890 -> 0.902, rockerarm 0.056 / 0.828
-  /// -> 0.086 / 0.830, two-torus 0.403 -> 0.427; but armadillo 0.070 / 0.792 -> 0.045 / 0.787,
-  /// 3holes 0.460 -> 0.445, Max-Planck 0.322 -> 0.312 (round-off alone moves the minimum by a few
-  /// hundredths and goathead's mean by 0.017, bench/hex.md): not the default yet. Where its
-  /// quantization leaves more image tets inverted than allowed, the uniform grid is taken
-  /// (HexPipelineResult::adaptive_grid_fallback).
-  bool adaptive_grid = false;
+  /// The polycube quantized with grid_density() (its options `grid_density`): more cells along
+  /// each axis where the map compresses the solid, at about the same count (false: cells of one
+  /// size, `hex --uniform-grid`). Measured at 20,000 cells (bench/hex.md, a2143e4; min / mean
+  /// scaled Jacobian / Hausdorff over the diagonal, uniform -> adaptive): bunny 0.080 / 0.920 /
+  /// 0.0502 -> 0.090 / 0.921 / 0.0367 (its ears), goathead 0.093 / 0.878 -> 0.095 / 0.924, horse
+  /// 0.890 -> 0.902, rockerarm 0.056 / 0.828 -> 0.086 / 0.830, two-torus 0.403 -> 0.427; but
+  /// armadillo 0.070 / 0.792 -> 0.045 / 0.787, 3holes 0.460 -> 0.445, Max-Planck 0.322 -> 0.312
+  /// (round-off alone moves the minimum by a few hundredths and goathead's mean by 0.017,
+  /// bench/hex.md). Where its quantization leaves more image tets inverted than allowed, the
+  /// uniform grid is taken (HexPipelineResult::adaptive_grid_fallback; livesu2015's dragon).
+  bool adaptive_grid = true;
   GridDensityOptions grid_density = adaptive_grid_density();
   /// Surface farther than this fraction of the bounding-box diagonal from the hex boundary counts
   /// in SurfaceFidelity::far_area_fraction: the bar on the Hausdorff distance.

@@ -27,7 +27,8 @@ TEST(Cli, VersionHelpAndUsage) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
     EXPECT_EQ(run_polyhex(std::string(cmd) + " --help").exit_code, 0) << cmd;
   }
-  for (const char* bad : {"", "frobnicate", "check", "check a.obj --bogus", "example torus"}) {
+  for (const char* bad : {"", "frobnicate", "check", "check a.obj --bogus", "example torus",
+                          "hex a.obj -o b.vtu --uniform-grid --adaptive-grid"}) {
     r = run_polyhex(std::string("--quiet ") + bad);
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_EQ(lines(r.err), 1) << bad << ": " << r.err;
@@ -278,8 +279,8 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(j["hex"]["regrid"]["cells_factor"], 1.0);
   EXPECT_EQ(j["hex"]["regrid"]["runs"][0]["hexes"], m.H.rows());
   EXPECT_EQ(j["hex"]["regrid"]["runs"][0]["inverted"], 0);
-  // Cells of one size unless --adaptive-grid.
-  EXPECT_EQ(j["hex"]["adaptive_grid"]["enabled"], false);
+  // The adaptive grid unless --uniform-grid.
+  EXPECT_EQ(j["hex"]["adaptive_grid"]["enabled"], true);
   EXPECT_EQ(j["hex"]["adaptive_grid"]["largest_density"], nlohmann::json::array({1.0, 1.0, 1.0}));
   EXPECT_EQ(j["hex"]["adaptive_grid"]["fell_back_to_uniform"], false);
   for (const char* f : {"domain.vtp", "surface_map.vtp", "tets.vtu", "grid.vtu", "surface_distance.vtp", "report.json"})
@@ -326,7 +327,9 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   if (cube_hexes > 0) {
     EXPECT_TRUE(j["hex"]["cube_targets_tried"].get<bool>());
   }
-  const auto c = run_polyhex("--quiet hex " + dir + "/sphere.off -o " + dir + "/cubes.vtu --corners 8 --cells 2000 --cube-targets --strict-inverted --report " +
+  // The sphere's densities are floored to 1 on each axis: the uniform grid gives the same hexes.
+  const auto c = run_polyhex("--quiet hex " + dir + "/sphere.off -o " + dir +
+                             "/cubes.vtu --corners 8 --cells 2000 --cube-targets --strict-inverted --uniform-grid --report " +
                              dir + "/cubes.json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto jc = nlohmann::json::parse(test::read_file(dir + "/cubes.json"));
@@ -335,6 +338,7 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_FALSE(jc["hex"]["cube_targets_tried"].get<bool>());
   EXPECT_EQ(jc["hex"]["cells"], j["hex"]["cells"]) << "the targets change where the vertices go, not the hexes";
   EXPECT_EQ(jc["hex"]["inverted"], 0);
+  EXPECT_EQ(jc["hex"]["adaptive_grid"]["enabled"], false);
 }
 
 }  // namespace

@@ -112,8 +112,10 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 2000);
   EXPECT_EQ(r.quality.inverted, 0) << "padding and guarded smoothing leave no inverted hex";
-  EXPECT_GT(r.quality.min, 0.2);   // measured 0.479 (0.341 before the boundary quads were unfolded)
-  EXPECT_GT(r.quality.mean, 0.9);   // measured 0.949 (0.917 before the boundary quads were smoothed)
+  // Measured 0.445 / 0.965 (5,614 hexes; 0.479 / 0.949 on the uniform grid, 0.341 / 0.917 before
+  // the boundary quads were unfolded and smoothed).
+  EXPECT_GT(r.quality.min, 0.2);
+  EXPECT_GT(r.quality.mean, 0.9);
   EXPECT_LT(max_boundary_distance(r.hexes.hex, sphere), 1e-6 * bounding_box_diagonal(sphere.V));
   EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(sphere), 1.0, 0.05);
 
@@ -127,15 +129,16 @@ TEST(HexPipeline, SphereAndExamples) {
   EXPECT_LE(r.quality.inverted, unpolished.quality.inverted);
   EXPECT_GE(r.quality.min, std::min(unpolished.quality.min, opt.sliding.floor));
 
-  // The same without sliding: sliding raised the mean, inverted nothing, kept the minimum.
+  // The same without sliding: sliding raised the mean (measured 0.946 -> 0.965), inverted nothing,
+  // kept the minimum.
   opt.sliding.rounds = 0;
   const HexPipelineResult fixed = hex_pipeline(sphere, 0, opt);
   summary("sphere without sliding", sphere, fixed);
   EXPECT_FALSE(r.sliding.undone);
-  EXPECT_GT(r.quality.mean, fixed.quality.mean + 0.02);
+  EXPECT_GT(r.quality.mean, fixed.quality.mean + 0.015);
   EXPECT_LE(r.quality.inverted, fixed.quality.inverted);
   EXPECT_GE(r.quality.min, std::min(fixed.quality.min, opt.sliding.floor));
-  EXPECT_LE(r.hausdorff_relative, 0.005);  // the bar (measured 0.0018; 0.0016 without sliding)
+  EXPECT_LE(r.hausdorff_relative, 0.005);  // the bar (measured 0.0016 with and without sliding)
 
   // The map's boundary has quad corners folded on the surface; the final boundary none.
   EXPECT_GT(r.map_quad_untangling.folded_before, 0);  // measured 5
@@ -170,47 +173,46 @@ TEST(HexPipeline, TwoTorusHasNoInvertedHexAndItsBoundaryOnTheSurface) {
   EXPECT_EQ(r.volume.inverted_after, 0);
   EXPECT_GT(r.quality.cells, 3000);
   EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.min, 0.2);   // measured 0.610
-  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.934
+  EXPECT_GT(r.quality.min, 0.2);   // measured 0.531 (0.610 on the uniform grid)
+  EXPECT_GT(r.quality.mean, 0.85);  // measured 0.938 (0.934)
   expect_fits_the_surface(s, r);
 }
 
-// bunny at the bench's 10,000 cells: padding hexes behind boundary quads folded on the surface
-// near its tail, which the coverage rule of the unfolding held, are inverted until the last
-// unfoldings (measured 7 before them, 0 after).
-TEST(HexPipeline, BunnyHasNoInvertedHex) {
-  POLYHEX_REQUIRE_SHARED();
-  const auto [s, r] = run_shared("bunny", "bunny.obj", 0, 10000);
-  std::cout << "bunny: inverted hexes before / after the last unfoldings " << r.last_unfolding_inverted[0] << " / "
-            << r.last_unfolding_inverted[1] << "\n";
-  EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.mean, 0.8);  // measured 0.837
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
-  // The polycube has no room for the tips of the ears: measured 0.078.
-  EXPECT_LT(r.hausdorff_relative, 0.1);
-  EXPECT_NEAR(hex_volume(r.hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.984
-}
-
-// bunny at 10,000 cells with the adaptive grid: more cells where the map compresses its ears
-// brings the hex boundary closer to their tips. Measured 12,332 hexes, min / mean scaled Jacobian
-// 0.059 / 0.905, Hausdorff 0.0463 of the diagonal, far area 0.075; with cells of one size 12,498,
-// 0.051 / 0.904, 0.0593, 0.090.
-TEST(HexPipeline, AdaptiveGridBringsBunnysEarsCloser) {
+// bunny at the bench's 10,000 cells, on both grids. With cells of one size, padding hexes behind
+// boundary quads folded on the surface near its tail, which the coverage rule of the unfolding
+// held, are inverted until the last unfoldings (measured 7 before them, 0 after); 12,498 hexes,
+// min / mean scaled Jacobian 0.051 / 0.904, Hausdorff 0.0593 of the diagonal, far area 0.090. The
+// adaptive grid (the default), with more cells where the map compresses the ears, brings the hex
+// boundary closer to their tips: 12,332 hexes, 0.059 / 0.905, 0.0463, 0.075.
+TEST(HexPipeline, BunnyHasNoInvertedHexAndTheAdaptiveGridBringsItsEarsCloser) {
   POLYHEX_REQUIRE_SHARED();
   const TriMesh s = read_surface(test::shared_mesh("bunny.obj"));
   HexPipelineOptions opt;
   opt.cells = 10000;
+  opt.adaptive_grid = false;
+  const HexPipelineResult u = hex_pipeline(s, 0, opt);
+  summary("bunny, uniform grid", s, u);
+  std::cout << "bunny: inverted hexes before / after the last unfoldings " << u.last_unfolding_inverted[0] << " / "
+            << u.last_unfolding_inverted[1] << "\n";
+  for (const AxisDensity& d : u.grid_density) EXPECT_TRUE(d.bins.empty());
   opt.adaptive_grid = true;
   const HexPipelineResult r = hex_pipeline(s, 0, opt);
   summary("bunny, adaptive grid", s, r);
-  EXPECT_EQ(r.quality.inverted, 0);
-  EXPECT_GT(r.quality.mean, 0.88);
-  EXPECT_LT(max_boundary_distance(r.hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
-  EXPECT_LT(r.hausdorff_relative, 0.053);
-  EXPECT_LT(r.fidelity.far_area_fraction, 0.083);
-  EXPECT_NEAR(r.quality.cells, 12498, 0.05 * 12498) << "about as many hexes as the uniform grid";
-  // Some bins of the densities refine (the ears), none beyond the clamp, and the corners
-  // quantized onto integers as before.
+  for (const HexPipelineResult* m : {&u, &r}) {
+    EXPECT_EQ(m->quality.inverted, 0);
+    EXPECT_GT(m->quality.mean, 0.88);
+    EXPECT_LT(max_boundary_distance(m->hexes.hex, s), 1e-6 * bounding_box_diagonal(s.V));
+    EXPECT_NEAR(hex_volume(m->hexes.hex) / signed_volume(s), 1.0, 0.03);  // measured 0.986, 0.987
+    expect_regrid_runs_consistent(*m);
+  }
+  // The polycube has no room for the tips of the ears; the adaptive grid's cells reach closer.
+  EXPECT_LT(u.hausdorff_relative, 0.1);
+  EXPECT_LT(r.hausdorff_relative, u.hausdorff_relative - 0.008);
+  EXPECT_LT(r.fidelity.far_area_fraction, u.fidelity.far_area_fraction - 0.008);
+  EXPECT_NEAR(r.quality.cells, u.quality.cells, 0.05 * u.quality.cells) << "about as many hexes as the uniform grid";
+  EXPECT_TRUE(r.adaptive_grid_fallback.empty()) << r.adaptive_grid_fallback;
+  // Some bins of the densities refine (the ears), and the corners are quantized onto integers as
+  // on the uniform grid.
   double largest = 0;
   for (const AxisDensity& d : r.grid_density)
     for (double v : d.bins) {
@@ -220,7 +222,6 @@ TEST(HexPipeline, AdaptiveGridBringsBunnysEarsCloser) {
   EXPECT_GT(largest, 1.2);
   const Eigen::MatrixX3d corners = r.quantization.apply(r.surface.domain_V);
   EXPECT_LT((corners - corners.array().round().matrix()).cwiseAbs().maxCoeff(), 1e-9);
-  expect_regrid_runs_consistent(r);
 }
 
 // The boundary of Livesu et al.'s published polycube hex mesh NAME, meshed as bench/peers.sh
@@ -229,11 +230,8 @@ struct LivesuRun {
   TriMesh surface;
   HexPipelineResult result;
 };
-// (The options by const reference and a named default: a temporary HexPipelineOptions drew GCC
-// 12's -Wmaybe-uninitialized from inside std::vector.)
-const HexPipelineOptions kDefaultOptions;
-LivesuRun mesh_livesu(const std::string& name, int published, const HexPipelineOptions& options = kDefaultOptions) {
-  HexPipelineOptions opt = options;
+LivesuRun mesh_livesu(const std::string& name, int published) {
+  HexPipelineOptions opt;
   SurfaceReport report;
   LivesuRun run;
   run.surface = validated_surface(read_surface(test::shared_dir() + "/peers/livesu2015/" + name + "-boundary.off"), name,
@@ -245,7 +243,7 @@ LivesuRun mesh_livesu(const std::string& name, int published, const HexPipelineO
 }
 
 // No hex inverted, the boundary on the surface, the volume within `volume_tolerance` (measured
-// 0.977 for block, 0.982 for cap, 0.855 for dragon).
+// 0.978 for block, 0.979 for cap, 0.977 and 0.982 on the uniform grid; 0.855 for dragon).
 void expect_valid_livesu_mesh(const LivesuRun& run, double volume_tolerance = 0.03) {
   const HexPipelineResult& r = run.result;
   EXPECT_EQ(r.quality.inverted, 0);
@@ -261,8 +259,8 @@ TEST(HexPipeline, LivesuBlockMeshesWithTheQuantizedMapUntangledWithoutTheCap) {
   POLYHEX_REQUIRE_SHARED();
   const LivesuRun run = mesh_livesu("block", 2520);
   expect_valid_livesu_mesh(run);
-  EXPECT_GT(run.result.quality.min, 0.1);   // measured 0.196 (hexcheck.py)
-  EXPECT_GT(run.result.quality.mean, 0.75);  // measured 0.802
+  EXPECT_GT(run.result.quality.min, 0.1);   // measured 0.264 (hexcheck.py; 0.196 on the uniform grid)
+  EXPECT_GT(run.result.quality.mean, 0.75);  // measured 0.805 (0.802)
 }
 
 // Livesu et al.'s cap: one padding hex was left inverted (-0.010) behind a nearly flat surface
@@ -272,8 +270,8 @@ TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
   POLYHEX_REQUIRE_SHARED();
   const LivesuRun run = mesh_livesu("cap", 4420);
   expect_valid_livesu_mesh(run);
-  EXPECT_GT(run.result.quality.min, 0);     // measured 0.020 (hexcheck.py)
-  EXPECT_GT(run.result.quality.mean, 0.7);  // measured 0.722
+  EXPECT_GT(run.result.quality.min, 0);     // measured 0.057 (hexcheck.py; 0.020 on the uniform grid)
+  EXPECT_GT(run.result.quality.mean, 0.7);  // measured 0.717 (0.722)
   EXPECT_GE(run.result.max_min_unfolding.inverted_before, 1);  // left by worst_hexes' pass
   EXPECT_EQ(run.result.max_min_unfolding.inverted_after, 0);
 }
@@ -281,14 +279,12 @@ TEST(HexPipeline, LivesuCapLeavesNoHexInverted) {
 // Livesu et al.'s dragon kept 2 hexes inverted (-0.130) on the grid of 10,225 cells and none on
 // that of 0.95 times as many (HexPipelineOptions::regrid_cells). Its volume is 0.855 of the
 // solid's: the volume map of its polycube without twisted corners keeps 760 tets inverted, and
-// the one with them, which it meshes, has area distortion 48. With the adaptive grid its
-// quantization leaves 72 image tets inverted (59 allowed) on both grids, and the uniform grid is
-// taken: the same hexes.
+// the one with them, which it meshes, has area distortion 48. The adaptive grid's quantization
+// leaves 60 image tets inverted at 10,225 cells and 72 at 0.95 times as many (59 allowed), and
+// the uniform grid is taken on both: the same hexes as with --uniform-grid.
 TEST(HexPipeline, LivesuDragonFallsBackToTheUniformGridAndRegridsToNoInvertedHex) {
   POLYHEX_REQUIRE_SHARED();
-  HexPipelineOptions opt;
-  opt.adaptive_grid = true;
-  const LivesuRun run = mesh_livesu("dragon", 14009, opt);
+  const LivesuRun run = mesh_livesu("dragon", 14009);
   expect_valid_livesu_mesh(run, 0.2);
   EXPECT_GT(run.result.quality.min, 0);  // measured 0.030 (hexcheck.py), 13,578 hexes
   EXPECT_NE(run.result.adaptive_grid_fallback.find("image tets stay inverted after quantizing"), std::string::npos)
