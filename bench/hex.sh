@@ -3,7 +3,7 @@
 # independent ../shared/checks/hexcheck.py (VTK verdict), the surface area the hex boundary leaves
 # (polyhex's report), seconds, peak memory.
 #   bash bench/hex.sh [OUT.md] [CELLS]      (models: POLYHEX_BENCH_MODELS, default all; more flags
-#   of polyhex hex, e.g. --adaptive-grid: POLYHEX_BENCH_FLAGS;
+#   of polyhex hex, e.g. --uniform-grid: POLYHEX_BENCH_FLAGS;
 #   seconds per model at most: POLYHEX_BENCH_TIMEOUT, default 1200: on the slower of the machines
 #   of bench/hex.md armadillo took over 600 s on 2026-12-19, before its local untangling gave up sooner)
 set -euo pipefail
