@@ -9,15 +9,11 @@
 #include "core/subdivision.h"
 
 namespace polyhex {
-namespace {
 
-// No image triangle flipped or crushed.
-bool valid(const SurfaceLayout& layout, const PolycubeDomain& d, const Eigen::MatrixX3d& U) {
+bool map_is_valid(const SurfaceLayout& layout, const PolycubeDomain& d, const Eigen::MatrixX3d& U) {
   return flipped_triangles(layout, d, U) == 0 && degenerate_images(layout.mesh.F, U) == 0;
 }
 
-// The distortion of map U of `layout` (normalized frame) as the contract defines it: the input
-// surface in input coordinates onto the domain at the input's centre and scale.
 Distortion output_distortion(const TriMesh& surface, const Frame& frame, const SurfaceLayout& layout,
                              const Eigen::MatrixX3d& U) {
   TriMesh s{frame.to_world(layout.mesh.V), layout.mesh.F};
@@ -25,7 +21,27 @@ Distortion output_distortion(const TriMesh& surface, const Frame& frame, const S
   return map_distortion(s, Eigen::MatrixX3d((U * frame.scale).rowwise() + frame.center.transpose()));
 }
 
-}  // namespace
+bool smooth_map(const TriMesh& surface, const Frame& frame, const SurfaceLayout& layout, const PolycubeDomain& domain,
+                PatchMapResult& maps, Distortion& current, double max_area) {
+  // Smoothing trades area distortion for angle distortion (harmonic maps do not see area): take
+  // the blend of the smoothed and the current map, by 1, 1/2, 1/4 or 1/8, that flips nothing and
+  // has the lowest angle distortion, below the current one, with the area distortion at most
+  // max_area (the initial map's).
+  const MapSmoothing smoothed = smooth_across_edges(layout, domain, maps.U, maps.cotangent);
+  Eigen::MatrixX3d best;
+  for (double t = 1; t >= 0.125 && smoothed.flipped == 0; t /= 2) {
+    const Eigen::MatrixX3d U = (1 - t) * maps.U + t * smoothed.U;
+    if (!map_is_valid(layout, domain, U)) continue;
+    const Distortion dist = output_distortion(surface, frame, layout, U);
+    if (dist.angle < current.angle && dist.area <= max_area) {
+      best = U;
+      current = dist;
+    }
+  }
+  if (best.size() == 0) return false;
+  maps.U = best;
+  return true;
+}
 
 PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOptions& opt) {
   PolycubeMap out;
@@ -249,7 +265,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   out.initial.per_triangle_angle.resize(0);
   out.initial.per_triangle_area.resize(0);
   out.tangled = out.initial.angle > opt.max_angle_distortion;
-  if (opt.optimize && !out.tangled && valid(out.layout, domain, maps.U)) {
+  if (opt.optimize && !out.tangled && map_is_valid(out.layout, domain, maps.U)) {
     out.optimized = true;
     Eigen::MatrixX3d corner_points(domain.V.rows(), 3);
     for (Eigen::Index c = 0; c < domain.V.rows(); ++c) corner_points.row(c) = out.layout.mesh.V.row(out.layout.corner_vertex[c]);
@@ -272,7 +288,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
         rescaled.V = domain.V + fraction * (step.V - domain.V);
         PatchMapResult m = map_patches(out.layout, rescaled);
         const MapEnergy e = map_energy(out.layout, facets, m.U);
-        if (!valid(out.layout, rescaled, m.U) || !(e.total(opt.alpha) < out.energy_final)) continue;
+        if (!map_is_valid(out.layout, rescaled, m.U) || !(e.total(opt.alpha) < out.energy_final)) continue;
         const Distortion dist = distortion(out.layout, m.U);
         if (dist.angle > current.angle || dist.area > current.area) continue;
         domain = std::move(rescaled);
@@ -316,27 +332,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
     }
     out.angle_before_smoothing = current.angle;
     out.area_before_smoothing = current.area;
-    if (opt.smooth) {
-      // Smoothing trades area distortion for angle distortion (harmonic maps do not see area):
-      // take the blend of the smoothed and the current map, by 1, 1/2, 1/4 or 1/8, that flips
-      // nothing and has the lowest angle distortion, below the current one, with the area
-      // distortion still at most the initial map's.
-      const MapSmoothing smoothed = smooth_across_edges(out.layout, domain, maps.U, maps.cotangent);
-      Eigen::MatrixX3d best;
-      for (double t = 1; t >= 0.125 && smoothed.flipped == 0; t /= 2) {
-        const Eigen::MatrixX3d U = (1 - t) * maps.U + t * smoothed.U;
-        if (!valid(out.layout, domain, U)) continue;
-        const Distortion dist = distortion(out.layout, U);
-        if (dist.angle < current.angle && dist.area <= out.initial.area) {
-          best = U;
-          current = dist;
-        }
-      }
-      if (best.size() > 0) {
-        maps.U = best;
-        out.smoothed = true;
-      }
-    }
+    if (opt.smooth) out.smoothed = smooth_map(surface, frame, out.layout, domain, maps, current, out.initial.area);
   }
 
   out.domain_V = to_output(domain.V);

@@ -107,6 +107,20 @@ struct PolycubeMap {
   double seconds_domain_optimization = 0, seconds_corner_optimization = 0;
 };
 
+/// No image triangle of U (a map of `layout`) flipped or crushed.
+bool map_is_valid(const SurfaceLayout& layout, const PolycubeDomain& d, const Eigen::MatrixX3d& U);
+
+/// The distortion of map U of `layout` (normalized `frame`) as the contract defines it: `surface`
+/// in input coordinates onto the domain at the input's centre and scale.
+Distortion output_distortion(const TriMesh& surface, const Frame& frame, const SurfaceLayout& layout,
+                             const Eigen::MatrixX3d& U);
+
+/// The final smoothing across patch boundaries (smooth_across_edges), blended with maps.U so that
+/// nothing flips, the angle distortion falls below `current`'s and the area distortion stays at
+/// most max_area: maps.U and `current` are replaced where such a blend exists (then true).
+bool smooth_map(const TriMesh& surface, const Frame& frame, const SurfaceLayout& layout, const PolycubeDomain& domain,
+                PatchMapResult& maps, Distortion& current, double max_area);
+
 /// @param surface  a validated, outward, closed surface of one component
 /// @param genus    its genus
 /// @throws MeshingError (no polycube within the budget, a layout that does not match, ...)
