@@ -12,7 +12,8 @@ add_library(polyhex_surface
   derivative_free.cpp
   corner_optimization.cpp
   map_smoothing.cpp
-  polycube_map.cpp)
+  polycube_map.cpp
+  common_polycube.cpp)
 add_library(polyhex::surface ALIAS polyhex_surface)
 target_link_libraries(polyhex_surface PUBLIC polyhex::io
   PRIVATE OpenVDB::openvdb TBB::tbb NLopt::nlopt_cxx)

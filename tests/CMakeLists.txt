@@ -31,7 +31,7 @@ polyhex_test(hexmesh_tests
   LIBS polyhex::hexmesh polyhex::examples VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)
 polyhex_test(surface_tests
   SOURCES surface/level_set_test.cpp surface/polycube_domain_test.cpp surface/polycube_seed_test.cpp surface/polycube_map_test.cpp surface/optimization_test.cpp
-          surface/staircase_simplification_test.cpp
+          surface/staircase_simplification_test.cpp surface/common_polycube_test.cpp
   LIBS polyhex::surface polyhex::examples polyhex::io)
 polyhex_test(volume_tests
   SOURCES volume/tetrahedralize_test.cpp volume/tet_laplacian_test.cpp volume/harmonic_map_test.cpp volume/presplit_test.cpp volume/lbfgs_test.cpp volume/barrier_energy_test.cpp volume/untangle_test.cpp volume/volume_map_test.cpp
