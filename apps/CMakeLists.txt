@@ -7,6 +7,7 @@ add_executable(polyhex
   cmd_polycube.cpp
   cmd_volmap.cpp
   cmd_hex.cpp
+  cmd_common.cpp
   report.cpp)
 target_link_libraries(polyhex PRIVATE polyhex::hexmesh polyhex::examples CLI11::CLI11 nlohmann_json::nlohmann_json)
 polyhex_warnings(polyhex)

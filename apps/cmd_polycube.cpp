@@ -41,13 +41,9 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
             const ValidatedInput in = read_validated(args->path, progress);
             check_output_directory(args->dir);
             progress.stage("polycube map");
-            PolycubeMapOptions opt;
-            opt.corner_budget = args->corners;
-            opt.align = !args->no_align;
-            opt.optimize = !args->no_optimize;
-            opt.alpha = args->alpha;
+            PolycubeMapOptions opt =
+                surface_stage_options(args->corners, args->no_align, args->no_optimize, args->alpha, args->optimize_rounds);
             opt.max_seconds = args->optimize_seconds;
-            opt.max_iterations = args->optimize_rounds;
             if (!args->seed_grids.empty()) {
               opt.seed_starts = parse_seed_grids(args->seed_grids);
               opt.simplified_seed_starts.clear();

@@ -218,23 +218,11 @@ std::string without_extension(const std::string& path) {
 
 void write_morph(const std::string& out, const VolumeMesh& base, const Eigen::MatrixX3d& image, int steps) {
   const std::string stem = without_extension(out);
-  std::ostringstream pvd;
-  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <Collection>\n";
-  for (int s = 0; s <= steps; ++s) {
-    const double t = static_cast<double>(s) / steps;
+  write_morph_series(stem + ".pvd", stem + "_morph_", ".vtu", steps, [&](const std::string& path, double t) {
     VolumeMesh step = base;
     step.V = (1 - t) * base.V + t * image;
-    std::ostringstream name;
-    name << stem << "_morph_" << std::setw(3) << std::setfill('0') << s << ".vtu";
-    write_volume_mesh(name.str(), step);
-    pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\""
-        << std::filesystem::path(name.str()).filename().string() << "\"/>\n";
-  }
-  pvd << "  </Collection>\n</VTKFile>\n";
-  AtomicFile file(stem + ".pvd");
-  file.stream() << pvd.str();
-  file.commit();
+    write_volume_mesh(path, step);
+  });
 }
 
 }  // namespace

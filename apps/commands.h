@@ -23,5 +23,6 @@ Command add_example(CLI::App& app, const GlobalOptions& g);
 Command add_polycube(CLI::App& app, const GlobalOptions& g);
 Command add_volmap(CLI::App& app, const GlobalOptions& g);
 Command add_hex(CLI::App& app, const GlobalOptions& g);
+Command add_common(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace polyhex::app

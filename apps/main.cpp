@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   const app::Command commands[] = {app::add_check(app, global), app::add_quality(app, global),
                                    app::add_convert(app, global), app::add_example(app, global),
                                    app::add_polycube(app, global), app::add_volmap(app, global),
-                                   app::add_hex(app, global)};
+                                   app::add_hex(app, global), app::add_common(app, global)};
 
   try {
     app.parse(argc, argv);

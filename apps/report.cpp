@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 
 #include "core/error.h"
@@ -102,6 +103,35 @@ void add_seed_dilation_option(CLI::App* sub, double& value) {
                   "block); 0: no dilated seeds")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.35));
+}
+
+PolycubeMapOptions surface_stage_options(int corners, bool no_align, bool no_optimize, double alpha, int optimize_rounds) {
+  PolycubeMapOptions opt;
+  opt.corner_budget = corners;
+  opt.align = !no_align;
+  opt.optimize = !no_optimize;
+  opt.alpha = alpha;
+  opt.max_iterations = optimize_rounds;
+  return opt;
+}
+
+void write_morph_series(const std::string& pvd, const std::string& prefix, const std::string& ext, int steps,
+                        const std::function<void(const std::string&, double)>& write) {
+  std::ostringstream series;
+  series << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         << "  <Collection>\n";
+  for (int s = 0; s <= steps; ++s) {
+    const double t = static_cast<double>(s) / steps;
+    std::ostringstream name;
+    name << prefix << std::setw(3) << std::setfill('0') << s << ext;
+    write(name.str(), t);
+    series << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\""
+           << std::filesystem::path(name.str()).filename().string() << "\"/>\n";
+  }
+  series << "  </Collection>\n</VTKFile>\n";
+  AtomicFile file(pvd);
+  file.stream() << series.str();
+  file.commit();
 }
 
 void write_surface_stage(const std::string& dir, const PolycubeMap& m) {

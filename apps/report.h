@@ -3,6 +3,7 @@
 // common fields, and writing JSON atomically.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,15 @@ void add_seed_grids_option(CLI::App* sub, std::string& value);
 std::vector<int> parse_seed_grids(const std::string& text);
 /// --seed-dilation on `sub` (PolycubeMapOptions::seed_dilation), default shown.
 void add_seed_dilation_option(CLI::App* sub, double& value);
+
+/// A morph as a ParaView series: steps + 1 files PREFIX000EXT, PREFIX001EXT, ... written by
+/// write(path, t) at t = 0, 1 / steps, ..., 1, and the collection `pvd` that lists them.
+void write_morph_series(const std::string& pvd, const std::string& prefix, const std::string& ext, int steps,
+                        const std::function<void(const std::string&, double)>& write);
+
+/// The surface stage's options that `polycube` and `common` both take: --corners, --no-align,
+/// --no-optimize, --alpha, --optimize-rounds.
+PolycubeMapOptions surface_stage_options(int corners, bool no_align, bool no_optimize, double alpha, int optimize_rounds);
 
 /// DIR/domain.vtp and DIR/surface_map.vtp of the surface stage (CONTRACT.md).
 void write_surface_stage(const std::string& dir, const PolycubeMap& m);

@@ -23,7 +23,7 @@ TEST(Cli, VersionHelpAndUsage) {
   EXPECT_NE(r.out.find("polyhex 0."), std::string::npos);
   r = run_polyhex("--help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* cmd : {"check", "quality", "convert", "example"}) {
+  for (const char* cmd : {"check", "quality", "convert", "example", "common"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
     EXPECT_EQ(run_polyhex(std::string(cmd) + " --help").exit_code, 0) << cmd;
   }
@@ -339,6 +339,48 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
   EXPECT_EQ(jc["hex"]["cells"], j["hex"]["cells"]) << "the targets change where the vertices go, not the hexes";
   EXPECT_EQ(jc["hex"]["inverted"], 0);
   EXPECT_EQ(jc["hex"]["adaptive_grid"]["enabled"], false);
+}
+
+}  // namespace
+}  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+// Two tori on one polycube, with the contract's files, the inter-surface maps and a morph; a
+// sphere with a torus, or one surface alone, is refused (exit 2).
+TEST(CliCommon, TwoToriShareAPolycubeWithMapsAndAMorph) {
+  const std::string dir = test::scratch_dir();
+  write_surface(dir + "/a.off", test::torus_surface(48, 24));
+  TriMesh b = test::torus_surface(40, 20, 2.2, 0.6);
+  b.V.col(2) *= 0.8;
+  b.V.col(0) = b.V.col(0).array() + 5.0;
+  write_surface(dir + "/b.obj", b);
+  write_surface(dir + "/sphere.off", test::sphere_surface(3));
+  auto r = run_polyhex("--quiet common " + dir + "/a.off " + dir + "/b.obj -o " + dir + "/out --morph 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"domain.vtp", "surface_map_1.vtp", "surface_map_2.vtp", "map_1_2.vtp", "map_2_1.vtp",
+                        "morph_1_2.pvd", "morph_1_2_000.vtp", "morph_1_2_002.vtp", "report.json"})
+    EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  const auto j = nlohmann::json::parse(test::read_file(dir + "/out/report.json"));
+  EXPECT_EQ(j["polycube"]["genus"], 1);
+  ASSERT_EQ(j["surfaces"].size(), 2u);
+  for (const auto& s : j["surfaces"]) {
+    EXPECT_EQ(s["flipped_triangles"], 0);
+    EXPECT_EQ(s["genus"], 1);
+  }
+  EXPECT_LE(j["optimization"]["energy"]["final"].get<double>(), j["optimization"]["energy"]["initial"].get<double>());
+  // The map from a to b keeps where each vertex was on a.
+  const std::string vtp = test::read_file(dir + "/out/map_1_2.vtp");
+  EXPECT_NE(vtp.find("Name=\"source\""), std::string::npos);
+  EXPECT_NE(test::read_file(dir + "/out/morph_1_2.pvd").find("morph_1_2_001.vtp"), std::string::npos);
+
+  r = run_polyhex("--quiet common " + dir + "/a.off " + dir + "/sphere.off -o " + dir + "/bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("genus"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
+  r = run_polyhex("--quiet common " + dir + "/a.off -o " + dir + "/bad");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
 }
 
 }  // namespace
