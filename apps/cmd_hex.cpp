@@ -195,7 +195,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
               progress.warn("no polycube within " + std::to_string(args->corners) + " corners; the one with the fewest (" +
                             std::to_string(r.surface.seed.domain.V.rows()) + ") is used (--strict-corners to fail instead)");
             if (!r.adaptive_grid_fallback.empty())
-              progress.warn("--adaptive-grid: " + r.adaptive_grid_fallback + "; the grid of cells of one size is used");
+              progress.warn("the adaptive grid: " + r.adaptive_grid_fallback + "; the uniform grid is used instead");
             if (r.volume.inverted_after > 0)
               progress.warn(std::to_string(r.volume.inverted_after) + " of " + std::to_string(r.volume.tets.T.rows()) +
                             " image tets of the volume map stay inverted (see the hex quality report)");

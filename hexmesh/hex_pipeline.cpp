@@ -59,8 +59,8 @@ void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const Hex
   const auto& domain = r.surface.seed.domain;
   // With the adaptive grid, more cells where the map compresses the solid, at about the same count.
   // Its warped quantization can invert image tets that the untangling does not recover where the
-  // uniform one's are recovered (livesu2015's dragon at 10,225 cells: 60 stay inverted, 59
-  // allowed, on all three grids): the uniform grid is taken then.
+  // uniform one's are recovered (livesu2015's dragon: 60 stay inverted at 10,225 cells, 72 at 0.95
+  // times as many, 59 allowed): the uniform grid is taken then.
   r.grid_density = {};
   r.adaptive_grid_fallback.clear();
   Eigen::MatrixX3d corners;
