@@ -355,62 +355,27 @@ void hex_stage(HexPipelineResult& r, const TriMesh& surface, double h, const Hex
   r.hausdorff_relative = r.fidelity.hausdorff / diagonal;
 }
 
-}  // namespace
-
-HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt) {
-  HexPipelineResult r;
-  PolycubeMapOptions map_opt;
-  map_opt.corner_budget = opt.corner_budget;
-  map_opt.exceed_budget = !opt.strict_budget;
-  map_opt.align = opt.align;
-  map_opt.seed_starts = opt.seed_starts;
-  map_opt.simplified_seed_starts = opt.simplified_seed_starts;
-  map_opt.seed_dilation = opt.seed_dilation;
-  map_opt.optimize = opt.optimize_rounds > 0;
-  map_opt.alpha = opt.alpha;
-  map_opt.max_iterations = opt.optimize_rounds;
-  map_opt.max_angle_distortion = opt.max_angle_distortion;
-  // A tangled map fails here, before TetGen spends minutes on its split surface.
-  auto volume_of = [&](const PolycubeMap& m) {
-    if (opt.on_surface_map) opt.on_surface_map(m);
-    if (m.tangled) {
-      char what[160];
-      std::snprintf(what, sizeof what, "polycube map: angle distortion %.1f at %d corners (at most %.1f)",
-                    m.initial.angle, static_cast<int>(m.domain_V.rows()), opt.max_angle_distortion);
-      const std::string refined =
-          m.surface_subdivisions == 0 ? ""
-          : m.surface_subdivisions == 1 ? ", traced on it refined once"
-                                        : ", traced on it refined " + std::to_string(m.surface_subdivisions) + " times";
-      throw MeshingError(std::string(what) + ": the layout's patch boundaries wind around each other (it split the " +
-                         std::to_string(surface.V.rows()) + " vertices of the surface to " +
-                         std::to_string(m.surface.V.rows()) + refined + ")");
-    }
-    return map_volume(m.surface, m.U, opt.volume);
-  };
-  r.surface = polycube_map(surface, genus, map_opt);
-  try {
-    r.volume = volume_of(r.surface);
-  } catch (const MeshingError& untwisted) {
-    // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
-    // tets around it: kitten), but its map can be tangled or its volume map fail where the twisted
-    // one's does not (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted, 2,170 in one
-    // cluster; none with its twisted corners kept): that one is tried before giving up.
-    map_opt.untwist = false;
-    PolycubeMap twisted;
-    try {
-      twisted = polycube_map(surface, genus, map_opt);
-    } catch (const MeshingError&) {
-      throw untwisted;
-    }
-    if (twisted.seed.voxels == r.surface.seed.voxels) throw;  // no twisted corner was removed: the same map
-    try {
-      r.volume = volume_of(twisted);
-    } catch (const MeshingError& e) {
-      throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
-    }
-    r.surface = std::move(twisted);
+// The volume stage of surface map m. A tangled map fails here, before TetGen spends minutes on its
+// split surface.
+VolumeMap volume_of(const PolycubeMap& m, const TriMesh& surface, const HexPipelineOptions& opt) {
+  if (opt.on_surface_map) opt.on_surface_map(m);
+  if (m.tangled) {
+    char what[160];
+    std::snprintf(what, sizeof what, "polycube map: angle distortion %.1f at %d corners (at most %.1f)",
+                  m.initial.angle, static_cast<int>(m.domain_V.rows()), opt.max_angle_distortion);
+    const std::string refined =
+        m.surface_subdivisions == 0 ? ""
+        : m.surface_subdivisions == 1 ? ", traced on it refined once"
+                                      : ", traced on it refined " + std::to_string(m.surface_subdivisions) + " times";
+    throw MeshingError(std::string(what) + ": the layout's patch boundaries wind around each other (it split the " +
+                       std::to_string(surface.V.rows()) + " vertices of the surface to " +
+                       std::to_string(m.surface.V.rows()) + refined + ")");
   }
+  return map_volume(m.surface, m.U, opt.volume);
+}
 
+// The hex stage and its regrids, from r.surface and r.volume on.
+void hex_stages(HexPipelineResult& r, const TriMesh& surface, const HexPipelineOptions& opt) {
   const double h =
       opt.size > 0 ? opt.size : cell_size_for(quad_volume(r.surface.domain_V, r.surface.seed.domain.Q), opt.cells);
   // The hex stage at h, then, where its mesh keeps hexes inverted (or it fails), again on grids
@@ -454,6 +419,56 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   if (!have) throw MeshingError(runs.front().failure);  // every run failed: the first one's reason
   r.regrid_runs = std::move(runs);
   r.seconds_hex_stage = seconds_since(t_hex);
+}
+
+}  // namespace
+
+HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt) {
+  HexPipelineResult r;
+  PolycubeMapOptions map_opt;
+  map_opt.corner_budget = opt.corner_budget;
+  map_opt.exceed_budget = !opt.strict_budget;
+  map_opt.align = opt.align;
+  map_opt.seed_starts = opt.seed_starts;
+  map_opt.simplified_seed_starts = opt.simplified_seed_starts;
+  map_opt.seed_dilation = opt.seed_dilation;
+  map_opt.optimize = opt.optimize_rounds > 0;
+  map_opt.alpha = opt.alpha;
+  map_opt.max_iterations = opt.optimize_rounds;
+  map_opt.max_angle_distortion = opt.max_angle_distortion;
+  r.surface = polycube_map(surface, genus, map_opt);
+  try {
+    r.volume = volume_of(r.surface, surface, opt);
+  } catch (const MeshingError& untwisted) {
+    // The polycube without twisted corners is the first choice (a twisted corner locks volume-map
+    // tets around it: kitten), but its map can be tangled or its volume map fail where the twisted
+    // one's does not (rockerarm at 60 corners: 3,748 of 90,872 tets stay inverted, 2,170 in one
+    // cluster; none with its twisted corners kept): that one is tried before giving up.
+    map_opt.untwist = false;
+    PolycubeMap twisted;
+    try {
+      twisted = polycube_map(surface, genus, map_opt);
+    } catch (const MeshingError&) {
+      throw untwisted;
+    }
+    if (twisted.seed.voxels == r.surface.seed.voxels) throw;  // no twisted corner was removed: the same map
+    try {
+      r.volume = volume_of(twisted, surface, opt);
+    } catch (const MeshingError& e) {
+      throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
+    }
+    r.surface = std::move(twisted);
+  }
+
+  hex_stages(r, surface, opt);
+  return r;
+}
+
+HexPipelineResult hex_pipeline_on_map(const TriMesh& surface, PolycubeMap map, const HexPipelineOptions& opt) {
+  HexPipelineResult r;
+  r.surface = std::move(map);
+  r.volume = volume_of(r.surface, surface, opt);
+  hex_stages(r, surface, opt);
   return r;
 }
 

@@ -225,4 +225,10 @@ struct HexPipelineResult {
 /// @throws MeshingError from any stage
 HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipelineOptions& opt = {});
 
+/// The volume and hex stages of `map`, a surface map of `surface` made elsewhere (the common
+/// polycube's surface_map_of()): maps of one domain_V quantized alike (the uniform grid, at one
+/// cell count) give hex meshes of one connectivity. The surface-stage options of `opt` are unused.
+/// @throws MeshingError from the volume or the hex stage
+HexPipelineResult hex_pipeline_on_map(const TriMesh& surface, PolycubeMap map, const HexPipelineOptions& opt = {});
+
 }  // namespace polyhex

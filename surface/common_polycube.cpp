@@ -241,6 +241,27 @@ CommonPolycube common_polycube(const std::vector<TriMesh>& surfaces, int genus, 
   return out;
 }
 
+PolycubeMap surface_map_of(const CommonPolycube& c, int index) {
+  if (index < 0 || index >= static_cast<int>(c.maps.size())) throw InvalidInput("surface_map_of: no such surface");
+  const CommonSurfaceMap& m = c.maps[static_cast<size_t>(index)];
+  PolycubeMap out;
+  out.seed = c.first.seed;
+  out.seed.domain = c.domain;
+  out.seed.frame = m.frame;
+  out.layout = m.layout;
+  out.surface = m.surface;
+  out.domain_V = c.domain_V;
+  out.U = m.U;
+  out.initial = m.initial;
+  out.distortion = m.distortion;
+  out.optimized = c.optimized;
+  out.flipped = m.flipped;
+  out.degenerate = m.degenerate;
+  out.energy_initial = m.energy_initial;
+  out.energy_final = m.energy_final;
+  return out;
+}
+
 Eigen::MatrixX3d inter_surface_map(const CommonPolycube& c, int from, int to) {
   const int n = static_cast<int>(c.maps.size());
   if (from < 0 || from >= n || to < 0 || to >= n) throw InvalidInput("inter_surface_map: no such surface");

@@ -55,6 +55,10 @@ struct CommonPolycube {
 /// @throws MeshingError the first surface's stage fails, or the domain does not trace on another
 CommonPolycube common_polycube(const std::vector<TriMesh>& surfaces, int genus, const PolycubeMapOptions& opt = {});
 
+/// Surface `index`'s map as the surface stage gives it (its layout, mesh, images on domain_V, the
+/// common domain), for the volume and hex stages (hex_pipeline_on_map()).
+PolycubeMap surface_map_of(const CommonPolycube& c, int index);
+
 /// f_to^-1 o f_from: each vertex of maps[from].surface placed on maps[to].surface (input
 /// coordinates) at the point with the same image on the common domain (located in the facet of
 /// the vertex's image among the triangles of `to`'s patch there, barycentric).

@@ -10,6 +10,7 @@
 #include "examples/example_solids.h"
 #include "io/surface_io.h"
 #include "io/surface_validation.h"
+#include "surface/common_polycube.h"
 #include "support/test_support.h"
 
 namespace polyhex {
@@ -335,3 +336,36 @@ TEST(HexPipeline, ThreeHolesExceedsTheCornerBudget) {
 
 }  // namespace
 }  // namespace polyhex
+
+namespace polyhex {
+namespace {
+
+// Two different solids through their common polycube (surface/common_polycube.h): the volume and
+// hex stages of each map on one uniform grid give hex meshes of one connectivity, each valid
+// and with its boundary on its own surface (measured 3,008 hexes each, min / mean scaled Jacobian
+// 0.600 / 0.945 and 0.604 / 0.945).
+TEST(HexPipeline, ACommonPolycubeGivesHexMeshesOfOneConnectivity) {
+  TriMesh a = test::sphere_surface(4), b = test::sphere_surface(4);
+  a.V = a.V * Eigen::Vector3d(1.5, 1.0, 0.6).asDiagonal();
+  for (Eigen::Index v = 0; v < b.V.rows(); ++v) b.V(v, 0) *= 1 + 0.3 * std::tanh(b.V(v, 0));  // one end fatter
+  b.V = b.V * Eigen::Vector3d(1.3, 1.1, 0.8).asDiagonal();
+  const CommonPolycube c = common_polycube({a, b}, 0);
+  HexPipelineOptions opt;
+  opt.cells = 2000;
+  opt.adaptive_grid = false;
+  opt.regrid_cells.clear();
+  const HexPipelineResult ra = hex_pipeline_on_map(a, surface_map_of(c, 0), opt);
+  const HexPipelineResult rb = hex_pipeline_on_map(b, surface_map_of(c, 1), opt);
+  summary("common polycube, first", a, ra);
+  summary("common polycube, second", b, rb);
+  EXPECT_EQ(ra.hexes.hex.H, rb.hexes.hex.H);
+  EXPECT_GT(ra.quality.cells, 1500);
+  for (const auto& [r, s] : {std::pair{&ra, &a}, std::pair{&rb, &b}}) {
+    EXPECT_EQ(r->quality.inverted, 0);
+    EXPECT_LT(max_boundary_distance(r->hexes.hex, *s), 1e-6 * bounding_box_diagonal(s->V));
+  }
+}
+
+}  // namespace
+}  // namespace polyhex
+
