@@ -8,6 +8,7 @@
 #include "io/mesh_io.h"
 #include "polyhex/version.h"
 #include "report.h"
+#include "hexmesh/hex_pipeline.h"
 #include "surface/common_polycube.h"
 
 namespace polyhex::app {
@@ -25,7 +26,7 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
   struct Args {
     std::vector<std::string> paths;
     std::string dir;
-    int corners = 60, morph = 0;
+    int corners = 60, morph = 0, cells = 0;
     int optimize_rounds = PolycubeMapOptions{}.max_iterations;
     double alpha = 1.0;
     bool no_optimize = false, no_align = false;
@@ -40,6 +41,10 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
       ->check(CLI::Range(8, 100000));
   sub->add_option("--morph", args->morph, "also write K+1 steps of the morph from each surface to the next (.pvd series)")
       ->check(CLI::Range(1, 1000));
+  sub->add_option("--hex", args->cells,
+                  "also mesh every solid with about N hexes, all of one connectivity: each surface's volume map onto the "
+                  "common polycube, quantized alike (cells of one size), pulled back, padded and smoothed")
+      ->check(CLI::Range(1, 50000000));
   sub->add_option("--alpha", args->alpha, "weight of the area term of the optimization")->capture_default_str();
   sub->add_option("--optimize-rounds", args->optimize_rounds, "rounds of domain and corner optimization at most")
       ->capture_default_str()
@@ -50,7 +55,8 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
       "Writes DIR/domain.vtp (the common polycube), DIR/surface_map_K.vtp for each surface K = 1, 2, ... (point data "
       "polycube: its image on the common domain), DIR/map_I_J.vtp for each ordered pair (surface I's vertices placed "
       "on surface J, point data source: where they are on I), with --morph DIR/morph_I_J.pvd for each surface and the "
-      "next (in surface I's place and size), and DIR/report.json. The surfaces should be alike in shape: each is placed onto the first by its "
+      "next (in surface I's place and size), with --hex N DIR/hex_K.vtu (cell data scaled_jacobian), and "
+      "DIR/report.json. The surfaces should be alike in shape: each is placed onto the first by its "
       "bounding box and principal axes.");
   return {sub, [args, &g] {
             Progress progress(g.quiet);
@@ -74,6 +80,19 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
             for (size_t i = 0; i < n; ++i)
               for (size_t j = 0; j < n; ++j)
                 if (i != j) to[i][j] = inter_surface_map(c, static_cast<int>(i), static_cast<int>(j));
+            // One hex connectivity for all: the grid depends on the common domain and the cell
+            // size alone, so no density of one map and no regrid of one mesh.
+            std::vector<HexPipelineResult> hexes;
+            if (args->cells > 0) {
+              HexPipelineOptions hopt;
+              hopt.cells = args->cells;
+              hopt.adaptive_grid = false;
+              hopt.regrid_cells.clear();
+              for (size_t i = 0; i < n; ++i) {
+                progress.stage("hex mesh " + std::to_string(i + 1));
+                hexes.push_back(hex_pipeline_on_map(surfaces[i], surface_map_of(c, static_cast<int>(i)), hopt));
+              }
+            }
             progress.stage("write");
             ensure_directory(args->dir);
             const auto& d = c.domain;
@@ -114,6 +133,28 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
                                        {"flipped_triangles", m.flipped},
                                        {"degenerate_images", m.degenerate}});
             }
+            nlohmann::json hex_json = nullptr;
+            if (!hexes.empty()) {
+              nlohmann::json meshes = nlohmann::json::array();
+              bool same = true;
+              for (size_t i = 0; i < hexes.size(); ++i) {
+                const HexPipelineResult& h = hexes[i];
+                same = same && h.hexes.hex.H == hexes[0].hexes.hex.H;
+                VolumeMesh mesh = volume_mesh(h.hexes.hex);
+                mesh.cell_data.push_back({"scaled_jacobian", h.scaled_jacobian, false});
+                write_volume_mesh(args->dir + "/hex_" + std::to_string(i + 1) + ".vtu", mesh);
+                meshes.push_back({{"cells", h.quality.cells},
+                                  {"min_scaled_jacobian", h.quality.min},
+                                  {"mean_scaled_jacobian", h.quality.mean},
+                                  {"inverted", h.quality.inverted},
+                                  {"hausdorff_relative", h.hausdorff_relative},
+                                  {"volume_map_inverted_tets", h.volume.inverted_after}});
+                if (h.quality.inverted > 0)
+                  progress.warn("hex_" + std::to_string(i + 1) + ".vtu: " + std::to_string(h.quality.inverted) +
+                                " hexes stay inverted (no other grid is tried: it would change the connectivity)");
+              }
+              hex_json = {{"cells_requested", args->cells}, {"same_connectivity", same}, {"meshes", meshes}};
+            }
             nlohmann::json report = {
                 {"polyhex_version", kVersion},
                 {"polycube",
@@ -127,6 +168,7 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
                   {"corner_steps", c.corner_steps},
                   {"energy", {{"initial", c.energy_initial}, {"final", c.energy_final}}},
                   {"alpha", args->alpha}}},
+                {"hex", hex_json},
                 {"timings_s",
                  {{"first_surface_stage", c.seconds_first},
                   {"maps", c.seconds_maps},

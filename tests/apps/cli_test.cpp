@@ -347,9 +347,10 @@ TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
 namespace polyhex {
 namespace {
 
-// Two tori on one polycube, with the contract's files, the inter-surface maps and a morph; a
+// Two tori on one polycube, with the contract's files, the inter-surface maps, a morph and hex
+// meshes of one connectivity; a
 // sphere with a torus, or one surface alone, is refused (exit 2).
-TEST(CliCommon, TwoToriShareAPolycubeWithMapsAndAMorph) {
+TEST(CliCommon, TwoToriShareAPolycubeWithMapsAMorphAndHexMeshesOfOneConnectivity) {
   const std::string dir = test::scratch_dir();
   write_surface(dir + "/a.off", test::torus_surface(48, 24));
   TriMesh b = test::torus_surface(40, 20, 2.2, 0.6);
@@ -357,7 +358,7 @@ TEST(CliCommon, TwoToriShareAPolycubeWithMapsAndAMorph) {
   b.V.col(0) = b.V.col(0).array() + 5.0;
   write_surface(dir + "/b.obj", b);
   write_surface(dir + "/sphere.off", test::sphere_surface(3));
-  auto r = run_polyhex("--quiet common " + dir + "/a.off " + dir + "/b.obj -o " + dir + "/out --morph 2");
+  auto r = run_polyhex("--quiet common " + dir + "/a.off " + dir + "/b.obj -o " + dir + "/out --morph 2 --hex 800");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"domain.vtp", "surface_map_1.vtp", "surface_map_2.vtp", "map_1_2.vtp", "map_2_1.vtp",
                         "morph_1_2.pvd", "morph_1_2_000.vtp", "morph_1_2_002.vtp", "report.json"})
@@ -374,6 +375,12 @@ TEST(CliCommon, TwoToriShareAPolycubeWithMapsAndAMorph) {
   const std::string vtp = test::read_file(dir + "/out/map_1_2.vtp");
   EXPECT_NE(vtp.find("Name=\"source\""), std::string::npos);
   EXPECT_NE(test::read_file(dir + "/out/morph_1_2.pvd").find("morph_1_2_001.vtp"), std::string::npos);
+  // --hex: both solids meshed with one connectivity.
+  EXPECT_EQ(j["hex"]["same_connectivity"], true);
+  const VolumeMesh ha = read_volume_mesh(dir + "/out/hex_1.vtu"), hb = read_volume_mesh(dir + "/out/hex_2.vtu");
+  EXPECT_GT(ha.H.rows(), 500);
+  EXPECT_EQ(ha.H, hb.H);
+  for (const auto& m : j["hex"]["meshes"]) EXPECT_EQ(m["inverted"], 0);
 
   r = run_polyhex("--quiet common " + dir + "/a.off " + dir + "/sphere.off -o " + dir + "/bad");
   EXPECT_EQ(r.exit_code, 2);
