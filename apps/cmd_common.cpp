@@ -69,30 +69,51 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
                                    ": a common polycube needs surfaces of one genus");
             check_output_directory(args->dir);
             progress.stage("common polycube");
-            const PolycubeMapOptions opt =
+            PolycubeMapOptions opt =
                 surface_stage_options(args->corners, args->no_align, args->no_optimize, args->alpha, args->optimize_rounds);
             std::vector<TriMesh> surfaces;
             for (const ValidatedInput& v : in) surfaces.push_back(v.surface);
-            const CommonPolycube c = common_polycube(surfaces, in[0].report.genus[0], opt);
-            progress.stage("inter-surface maps");
+            CommonPolycube c = common_polycube(surfaces, in[0].report.genus[0], opt);
             const size_t n = c.maps.size();
-            std::vector<std::vector<Eigen::MatrixX3d>> to(n, std::vector<Eigen::MatrixX3d>(n));
-            for (size_t i = 0; i < n; ++i)
-              for (size_t j = 0; j < n; ++j)
-                if (i != j) to[i][j] = inter_surface_map(c, static_cast<int>(i), static_cast<int>(j));
             // One hex connectivity for all: the grid depends on the common domain and the cell
-            // size alone, so no density of one map and no regrid of one mesh.
+            // size alone, so no density of one map and no regrid of one mesh. Where a volume map
+            // fails on the polycube without twisted corners, the one with them is tried, as `hex`
+            // does (the two bunnies: 1,186 of 110,473 image tets of bunny.obj's stayed inverted).
             std::vector<HexPipelineResult> hexes;
+            bool twisted = false;
             if (args->cells > 0) {
               HexPipelineOptions hopt;
               hopt.cells = args->cells;
               hopt.adaptive_grid = false;
               hopt.regrid_cells.clear();
-              for (size_t i = 0; i < n; ++i) {
-                progress.stage("hex mesh " + std::to_string(i + 1));
-                hexes.push_back(hex_pipeline_on_map(surfaces[i], surface_map_of(c, static_cast<int>(i)), hopt));
+              auto mesh_all = [&] {
+                hexes.clear();
+                for (size_t i = 0; i < n; ++i) {
+                  progress.stage("hex mesh " + std::to_string(i + 1));
+                  hexes.push_back(hex_pipeline_on_map(surfaces[i], surface_map_of(c, static_cast<int>(i)), hopt));
+                }
+              };
+              try {
+                mesh_all();
+              } catch (const MeshingError& untwisted) {
+                opt.untwist = false;
+                progress.stage("common polycube with its twisted corners");
+                CommonPolycube with_twists = common_polycube(surfaces, in[0].report.genus[0], opt);
+                if (with_twists.first.seed.voxels == c.first.seed.voxels) throw;  // no twisted corner was removed
+                c = std::move(with_twists);
+                twisted = true;
+                try {
+                  mesh_all();
+                } catch (const MeshingError& e) {
+                  throw MeshingError(std::string(untwisted.what()) + "; with the polycube's twisted corners kept: " + e.what());
+                }
               }
             }
+            progress.stage("inter-surface maps");
+            std::vector<std::vector<Eigen::MatrixX3d>> to(n, std::vector<Eigen::MatrixX3d>(n));
+            for (size_t i = 0; i < n; ++i)
+              for (size_t j = 0; j < n; ++j)
+                if (i != j) to[i][j] = inter_surface_map(c, static_cast<int>(i), static_cast<int>(j));
             progress.stage("write");
             ensure_directory(args->dir);
             const auto& d = c.domain;
@@ -159,7 +180,7 @@ Command add_common(CLI::App& app, const GlobalOptions& g) {
                 {"polyhex_version", kVersion},
                 {"polycube",
                  {{"corner_budget", args->corners}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"genus", d.genus},
-                  {"voxel_cells", c.first.seed.cells}}},
+                  {"voxel_cells", c.first.seed.cells}, {"untwisted", !twisted}}},
                 {"surfaces", surfaces_json},
                 {"optimization",
                  {{"optimized", c.optimized},
