@@ -57,7 +57,8 @@ nlohmann::json quad_untangling_json(const QuadUntangling& u) {
 // -Wmaybe-uninitialized from inside std::vector).
 const HexPipelineOptions kDefaults;
 
-// Per axis the least and largest density of the grid quantized with (1 and 1 without --adaptive-grid).
+// Per axis the least and largest density of the grid quantized with (1 and 1 with --uniform-grid,
+// or where the adaptive grid fell back).
 nlohmann::json adaptive_grid_json(const HexPipelineOptions& opt, const HexPipelineResult& r) {
   nlohmann::json least = nlohmann::json::array(), largest = nlohmann::json::array();
   for (const AxisDensity& d : r.grid_density) {

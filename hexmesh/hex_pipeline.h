@@ -48,9 +48,10 @@ inline VolumeMapOptions lenient_volume() {
   return v;
 }
 
-/// The grid density of --adaptive-grid: only the bins that the map compresses more than 1.3 times
-/// the mean get more cells, at most twice the mean (without the floor and at 3, bunny's Hausdorff
-/// distance fell to 0.0282 of the diagonal, but rockerarm's mean to 0.789 and armadillo's to 0.763).
+/// The grid density of the adaptive grid (the default; `hex --uniform-grid` skips it): only the
+/// bins that the map compresses more than 1.3 times the mean get more cells, at most twice the
+/// mean (without the floor and at 3, bunny's Hausdorff distance fell to 0.0282 of the diagonal,
+/// but rockerarm's mean to 0.789 and armadillo's to 0.763).
 inline GridDensityOptions adaptive_grid_density() {
   GridDensityOptions g;
   g.floor = 1.3;
