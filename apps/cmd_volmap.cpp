@@ -2,9 +2,7 @@
 // (thesis chapter 3.5.1: heterogeneous nested surfaces, morphs, transfer of a scalar field).
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "commands.h"
 #include "core/error.h"
