@@ -96,6 +96,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   struct Args {
     std::string path, out, keep, report, quads, seed_grids;
     double seed_dilation = PolycubeMapOptions{}.seed_dilation;
+    double protrusion_power = PolycubeMapOptions{}.staircase_distance_power;
     int corners = 60, cells = 20000;
     double size = -1;
     double untangle_seconds = UntangleOptions{}.max_seconds;
@@ -128,6 +129,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
   add_seed_dilation_option(sub, args->seed_dilation);
+  add_protrusion_power_option(sub, args->protrusion_power);
   sub->add_option("--alpha", args->alpha, "weight of the area term of the surface map's optimization")->capture_default_str();
   sub->add_option("--optimize-rounds", args->optimize_rounds,
                   "rounds of Algorithm 1 on the surface map (0: the initial map; see bench/hex.md)")
@@ -158,6 +160,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
               opt.simplified_seed_starts.clear();
             }
             opt.seed_dilation = args->seed_dilation;
+            opt.staircase_distance_power = args->protrusion_power;
             opt.padding = !args->no_padding;
             if (args->cube_targets) opt.target = HexTarget::Cube;
             if (args->no_sliding) opt.sliding.rounds = 0;

@@ -14,6 +14,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   struct Args {
     std::string path, dir, seed_grids;
     double seed_dilation = PolycubeMapOptions{}.seed_dilation;
+    double protrusion_power = PolycubeMapOptions{}.staircase_distance_power;
     int corners = 60;
     double alpha = 1.0, optimize_seconds = PolycubeMapOptions{}.max_seconds;
     int optimize_rounds = PolycubeMapOptions{}.max_iterations;
@@ -34,6 +35,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
   sub->add_flag("--no-align", args->no_align, "do not rotate to principal axes before voxelizing");
   add_seed_grids_option(sub, args->seed_grids);
   add_seed_dilation_option(sub, args->seed_dilation);
+  add_protrusion_power_option(sub, args->protrusion_power);
   sub->footer(
       "Writes DIR/domain.vtp, DIR/surface_map.vtp and DIR/report.json (CONTRACT.md).");
   return {sub, [args, &g] {
@@ -49,6 +51,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
               opt.simplified_seed_starts.clear();
             }
             opt.seed_dilation = args->seed_dilation;
+            opt.staircase_distance_power = args->protrusion_power;
             const PolycubeMap m = polycube_map(in.surface, in.report.genus[0], opt);
             progress.stage("write");
             ensure_directory(args->dir);

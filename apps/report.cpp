@@ -96,6 +96,15 @@ void add_seed_grids_option(CLI::App* sub, std::string& value) {
       });
 }
 
+void add_protrusion_power_option(CLI::App* sub, double& value) {
+  sub->add_option("--protrusion-power", value,
+                  "the voxel seed's simplification counts each cell it changes by its distance, in cells, from the "
+                  "polycube (or from the voxelized solid) to this power, so that legs, ears and horns cost more to cut "
+                  "off than staircases do to flatten; 0: every cell alike")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 4.0));
+}
+
 void add_seed_dilation_option(CLI::App* sub, double& value) {
   sub->add_option("--seed-dilation", value,
                   "where the chosen seed's area distortion is 2 or more, each seed grid is also voxelized dilated by "
@@ -155,7 +164,7 @@ nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
   return {{"corner_budget", corner_budget}, {"corners", d.V.rows()}, {"facets", d.Q.rows()}, {"edges", d.E.rows()},
           {"genus", d.genus}, {"voxel_cells", m.seed.cells}, {"dilation", m.seed.dilation}, {"corners_before_simplification", m.seed.corners_before},
           {"staircase_moves", m.seed.staircase_moves}, {"planes_removed", m.seed.planes_removed},
-          {"volume_error", m.seed.volume_error},
+          {"volume_error", m.seed.volume_error}, {"protrusion_power", m.seed.staircase_distance_power},
           {"frame", m.seed.frame.R.isIdentity() ? "input axes" : "principal axes"},
           {"seeds_tried", m.seeds_tried}, {"untwisted", m.untwisted}, {"surface_subdivisions", m.surface_subdivisions}, {"seed_candidates", candidates}, {"rejected_seeds", m.rejected_seeds}};
 }

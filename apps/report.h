@@ -48,6 +48,8 @@ void add_seed_grids_option(CLI::App* sub, std::string& value);
 std::vector<int> parse_seed_grids(const std::string& text);
 /// --seed-dilation on `sub` (PolycubeMapOptions::seed_dilation), default shown.
 void add_seed_dilation_option(CLI::App* sub, double& value);
+/// --protrusion-power on `sub` (PolycubeMapOptions::staircase_distance_power), default shown.
+void add_protrusion_power_option(CLI::App* sub, double& value);
 
 /// A morph as a ParaView series: steps + 1 files PREFIX000EXT, PREFIX001EXT, ... written by
 /// write(path, t) at t = 0, 1 / steps, ..., 1, and the collection `pvd` that lists them.

@@ -432,6 +432,7 @@ HexPipelineResult hex_pipeline(const TriMesh& surface, int genus, const HexPipel
   map_opt.seed_starts = opt.seed_starts;
   map_opt.simplified_seed_starts = opt.simplified_seed_starts;
   map_opt.seed_dilation = opt.seed_dilation;
+  map_opt.staircase_distance_power = opt.staircase_distance_power;
   map_opt.optimize = opt.optimize_rounds > 0;
   map_opt.alpha = opt.alpha;
   map_opt.max_iterations = opt.optimize_rounds;

@@ -69,6 +69,8 @@ struct HexPipelineOptions {
   std::vector<int> seed_starts = PolycubeMapOptions{}.seed_starts;
   std::vector<int> simplified_seed_starts = PolycubeMapOptions{}.simplified_seed_starts;
   double seed_dilation = PolycubeMapOptions{}.seed_dilation;  ///< PolycubeMapOptions::seed_dilation (--seed-dilation)
+  /// PolycubeMapOptions::staircase_distance_power (--protrusion-power)
+  double staircase_distance_power = PolycubeMapOptions{}.staircase_distance_power;
   int optimize_rounds = 1;           ///< rounds of Algorithm 1 on the surface map (--optimize-rounds; 0: the initial map)
   double alpha = 1.0;                ///< its area weight (--alpha)
   bool padding = true;     ///< --no-padding skips the boundary layer

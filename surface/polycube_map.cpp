@@ -51,6 +51,7 @@ PolycubeMap polycube_map(const TriMesh& surface, int genus, const PolycubeMapOpt
   seed_opt.align = opt.align;
   seed_opt.exceed_budget = opt.exceed_budget;
   seed_opt.untwist = opt.untwist;
+  seed_opt.staircase_distance_power = opt.staircase_distance_power;
   const auto field_start = std::chrono::steady_clock::now();
   const SeedField field = seed_field(surface, seed_opt);
   out.seconds_domain += seconds_since(field_start);

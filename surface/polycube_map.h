@@ -51,6 +51,8 @@ struct PolycubeMapOptions {
   double seed_angle_spread = 1.5;
   /// PolycubeSeedOptions::untwist: no twisted corner (voxel_set.h, is_twisted) in the domain.
   bool untwist = true;
+  /// PolycubeSeedOptions::staircase_distance_power of every seed (--protrusion-power).
+  double staircase_distance_power = 0;
   /// A first map (the chosen seed's, before Algorithm 1) with a higher angle distortion is
   /// returned as it is, without the optimization, which on its split surface takes minutes, and
   /// PolycubeMap::tangled says so: its layout's patch boundaries wind around each other (fertility

@@ -264,6 +264,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
   }
   const VoxelSet& reference = fitting ? *fitting : *coarsest;
   seed.cells = fitting ? fitting_n : coarsest_n;
+  seed.staircase_distance_power = opt.staircase_distance_power;
   PlaneSimplifier simplifier(reference, genus, opt.untwist);
   auto start = simplifier.evaluate(simplifier.kept());
   if (!start) throw MeshingError("polycube: internal error, the reference voxel set lost its genus");
@@ -274,6 +275,7 @@ PolycubeSeed seed_polycube(const SeedField& field, int genus, const PolycubeSeed
     StaircaseOptions local_opt;
     local_opt.corner_budget = opt.corner_budget;
     local_opt.untwist = opt.untwist;
+    local_opt.distance_power = opt.staircase_distance_power;
     StaircaseResult r = simplify_staircases(result.voxels, reference, genus, local_opt);
     seed.staircase_moves = r.moves;
     result.domain = std::move(r.domain);

@@ -59,6 +59,10 @@ struct PolycubeSeedOptions {
   /// voxelize()'s dilation for every grid tried, in cells: 0 keeps the cells whose centre is inside,
   /// 0.3 also those within 0.3 cells outside, so that thin parts (fandisk's fin) keep a block.
   double dilation = 0;
+  /// StaircaseOptions::distance_power of the local moves: 0 counts every cell they change alike;
+  /// 2 counts each by its distance squared, so that they flatten staircases before they cut off
+  /// legs, ears and horns (--protrusion-power; README, the surface stage).
+  double staircase_distance_power = 0;
 };
 
 struct PolycubeSeed {
@@ -67,6 +71,7 @@ struct PolycubeSeed {
   PolycubeDomain domain;
   int cells = 0;           ///< the uniform grid it started from, cells along the longest side
   double dilation = 0;     ///< PolycubeSeedOptions::dilation it was voxelized with
+  double staircase_distance_power = 0;  ///< PolycubeSeedOptions::staircase_distance_power it was made with
   int corners_before = 0;  ///< corners of that grid's polycube, before simplification
   int staircase_moves = 0;  ///< local moves of simplify_staircases()
   int planes_removed = 0;   ///< lattice planes removed after them, where they could not meet the budget

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 
 #include "core/error.h"
@@ -74,11 +75,46 @@ struct Move {
   char value = 0;
 };
 
+// Chebyshev distance, in cells, from every cell to the nearest cell of `set` (0 in it), at most
+// `cap`: a 26-neighbour breadth-first front.
+std::vector<int> cell_distances(const VoxelSet& set, int cap) {
+  const Eigen::Vector3i& n = set.dims;
+  std::vector<int> d(set.inside.size(), cap);
+  std::vector<long long> front;
+  for (size_t c = 0; c < set.inside.size(); ++c)
+    if (set.inside[c]) d[c] = 0, front.push_back(static_cast<long long>(c));
+  for (int r = 1; r < cap && !front.empty(); ++r) {
+    std::vector<long long> next;
+    for (long long c : front) {
+      const Eigen::Vector3i p = set.cell(c);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i q = p + Eigen::Vector3i(dx, dy, dz);
+            if ((q.array() < 0).any() || (q.array() >= n.array()).any()) continue;
+            const long long i = set.index(q.x(), q.y(), q.z());
+            if (d[static_cast<size_t>(i)] <= r) continue;
+            d[static_cast<size_t>(i)] = r;
+            next.push_back(i);
+          }
+    }
+    front = std::move(next);
+  }
+  return d;
+}
+
 class Simplifier {
  public:
-  Simplifier(VoxelSet& v, const VoxelSet& reference) : v_(v), ref_(reference) {
+  Simplifier(VoxelSet& v, const VoxelSet& reference, double power)
+      : v_(v), ref_(reference), power_(power) {
     const Eigen::Vector3i p = v_.dims + Eigen::Vector3i::Ones();
     stamp_.assign(static_cast<size_t>(p.prod()), 0);
+    if (power_ > 0) {
+      // Outside the reference: how far from it (static); inside it, the set's distance is searched.
+      std::vector<int> d = cell_distances(reference, kCap);
+      outside_weight_.resize(d.size());
+      for (size_t c = 0; c < d.size(); ++c) outside_weight_[c] = std::pow(static_cast<double>(d[c]), power_);
+    }
   }
 
   // The planar regions of the boundary, each as the cells behind its faces, with its direction.
@@ -121,8 +157,27 @@ class Simplifier {
   struct Effect {
     bool valid = false;
     int corners_removed = 0;
-    long long mismatch_change = 0;
+    double mismatch_change = 0;
   };
+
+  // The weight of cell c mismatched: 1 unweighted; else its distance to what it should belong to,
+  // to the power: to the reference for a cell of the set outside it, to the set (as it is now) for
+  // a cell of the reference outside the set.
+  double weight(long long c) const {
+    if (!(power_ > 0)) return 1;
+    if (!ref_.inside[static_cast<size_t>(c)]) return outside_weight_[static_cast<size_t>(c)];
+    const Eigen::Vector3i p = v_.cell(c);
+    for (int r = 1; r < kCap; ++r) {
+      // The shell of Chebyshev radius r around p.
+      for (int dz = -r; dz <= r; ++dz)
+        for (int dy = -r; dy <= r; ++dy) {
+          const bool face = std::abs(dz) == r || std::abs(dy) == r;
+          for (int dx = -r; dx <= r; dx += face ? 1 : 2 * r)
+            if (v_.at(p.x() + dx, p.y() + dy, p.z() + dz)) return std::pow(static_cast<double>(r), power_);
+        }
+    }
+    return std::pow(static_cast<double>(kCap), power_);
+  }
 
   // What applying the move would do, without applying it.
   Effect evaluate(const Move& m) {
@@ -130,8 +185,11 @@ class Simplifier {
     ++epoch_;
     points_.clear();
     const Eigen::Vector3i& n = v_.dims;
+    // Cells the move matches give back their weight before it; those it mismatches cost theirs
+    // after it (below, with the move applied).
+    for (long long c : m.cells)
+      if (ref_.inside[static_cast<size_t>(c)] == m.value) e.mismatch_change -= weight(c);
     for (long long c : m.cells) {
-      e.mismatch_change += ref_.inside[static_cast<size_t>(c)] == m.value ? -1 : 1;
       const Eigen::Vector3i p = v_.cell(c);
       for (int q = 0; q < 8; ++q) {
         const int a = p.x() + (q & 1), b = p.y() + ((q >> 1) & 1), g = p.z() + ((q >> 2) & 1);
@@ -149,6 +207,8 @@ class Simplifier {
       chi_before += t.chi4[cfg];
     }
     for (long long c : m.cells) v_.inside[static_cast<size_t>(c)] = m.value;
+    for (long long c : m.cells)
+      if (ref_.inside[static_cast<size_t>(c)] != m.value) e.mismatch_change += weight(c);
     int corners_after = 0, chi_after = 0;
     bool critical = false;
     for (const auto& p : points_) {
@@ -164,8 +224,11 @@ class Simplifier {
   }
 
  private:
+  static constexpr int kCap = 16;  // distances searched up to this many cells
   VoxelSet& v_;
   const VoxelSet& ref_;
+  double power_ = 0;
+  std::vector<double> outside_weight_;
   std::vector<int> stamp_;
   int epoch_ = 0;
   std::vector<std::array<int, 3>> points_;
@@ -193,7 +256,7 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
   if (reference.dims != voxels.dims)
     throw InvalidInput("simplify_staircases: the reference lattice differs from the set's");
   StaircaseResult result;
-  Simplifier simplifier(voxels, reference);
+  Simplifier simplifier(voxels, reference, opt.distance_power);
   const Eigen::Vector3i& n = voxels.dims;
   auto interior = [&](long long c) {
     const Eigen::Vector3i p = voxels.cell(c);
@@ -229,7 +292,7 @@ StaircaseResult simplify_staircases(VoxelSet& voxels, const VoxelSet& reference,
         if (m == &pull && !inside_grid) continue;
         const auto e = simplifier.evaluate(*m);
         if (!e.valid || e.corners_removed <= 0) continue;
-        candidates.push_back({static_cast<double>(e.mismatch_change) / e.corners_removed, std::move(*m), e.corners_removed});
+        candidates.push_back({e.mismatch_change / e.corners_removed, std::move(*m), e.corners_removed});
       }
     }
     std::stable_sort(candidates.begin(), candidates.end(),

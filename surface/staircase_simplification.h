@@ -14,6 +14,12 @@ struct StaircaseOptions {
   int corner_budget = 60;  ///< stop once the polycube domain has at most this many corners
   int max_moves = 100000;  ///< safety bound on the number of moves
   bool untwist = true;     ///< no move may leave a twisted block (repair_topology's flag, is_twisted)
+  /// 0: a move's cost is the change in the count of cells that differ from the reference. > 0: each
+  /// such cell counts its distance, in cells (Chebyshev, up to 16), to what it should belong to,
+  /// to this power: a cell of the reference outside the set its distance to the set, a cell of the
+  /// set outside the reference its distance to the reference. Flattening a staircase costs its
+  /// cells at distance 1; cutting off a protrusion L cells long (an ear) about L^(power + 1).
+  double distance_power = 0;
 };
 
 struct StaircaseResult {

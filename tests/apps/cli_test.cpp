@@ -183,7 +183,8 @@ TEST(CliPolycube, WritesTheContractFilesForASphere) {
   }
 }
 
-// --seed-grids decides which finer grids compete with the first seed (report: seed_candidates).
+// --seed-grids decides which finer grids compete with the first seed (report: seed_candidates);
+// --seed-dilation and --protrusion-power how they are made.
 TEST(CliPolycube, SeedGridsChooseTheCandidates) {
   const std::string dir = test::scratch_dir();
   write_surface(dir + "/torus.obj", test::torus_surface(48, 24));
@@ -215,6 +216,16 @@ TEST(CliPolycube, SeedGridsChooseTheCandidates) {
   }
   for (const char* bad : {"-0.1", "2", "x"}) {
     const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/bad --seed-dilation " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+  }
+  // --protrusion-power weights the simplification of every seed; the report says with what.
+  const auto weighted = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/weighted --no-optimize "
+                                    "--seed-grids none --protrusion-power 2");
+  ASSERT_EQ(weighted.exit_code, 0) << weighted.err;
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(dir + "/weighted/report.json"))["polycube"]["protrusion_power"], 2.0);
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(dir + "/none/report.json"))["polycube"]["protrusion_power"], 0.0);
+  for (const char* bad : {"-1", "5", "x"}) {
+    const auto r = run_polyhex("--quiet polycube " + dir + "/torus.obj -o " + dir + "/bad --protrusion-power " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(dir + "/bad"));

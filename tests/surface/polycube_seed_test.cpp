@@ -157,6 +157,36 @@ TEST(PolycubeSeed, ExceedingTheBudgetTakesTheFewestCornersFound) {
   }
 }
 
+// Horse in its own frame (legs along -y), 24 cells, dilated by 0.35 cells so that its legs keep
+// cells, simplified to 150 corners: counting each changed cell by its distance squared, the local
+// moves keep the legs down to the hooves' cells; counting cells alike, they cut the legs off at
+// half their length (measured: the domain reaches y = -0.417 and -0.208, the voxels -0.417).
+TEST(PolycubeSeed, DistanceWeightedSimplificationKeepsTheHorsesLegs) {
+  POLYHEX_REQUIRE_SHARED();
+  const TriMesh s = read_surface(test::shared_mesh("horse.off"));
+  PolycubeSeedOptions o = within(150);
+  o.align = false;
+  o.start_cells = 24;
+  o.dilation = 0.35;
+  double lowest[2] = {0, 0};
+  for (int weighted = 0; weighted < 2; ++weighted) {
+    o.staircase_distance_power = weighted ? 2 : 0;
+    const PolycubeSeed seed = seed_polycube(s, 0, o);
+    SCOPED_TRACE(o.staircase_distance_power);
+    EXPECT_LE(seed.domain.V.rows(), 150);
+    EXPECT_EQ(seed.domain.genus, 0);
+    EXPECT_EQ(seed.planes_removed, 0);
+    EXPECT_EQ(seed.staircase_distance_power, o.staircase_distance_power);
+    lowest[weighted] = seed.domain.V.col(1).minCoeff();
+  }
+  // The voxelized horse, unsimplified, for its lowest cells.
+  o.corner_budget = 100000;
+  const PolycubeSeed full = seed_polycube(s, 0, o);
+  const double feet = full.domain.V.col(1).minCoeff(), cell = 1.0 / 24;
+  EXPECT_NEAR(lowest[1], feet, 0.5 * cell);
+  EXPECT_GT(lowest[0], feet + 4 * cell);
+}
+
 TEST(PolycubeSeed, RealMeshesFitOrSayWhatWouldFit) {
   POLYHEX_REQUIRE_SHARED();
   const std::tuple<const char*, int, bool> meshes[] = {

@@ -100,5 +100,37 @@ TEST(StaircaseSimplification, VoxelizedSolidsKeepTheirGenusAndLoseCorners) {
   }
 }
 
+
+// A staircase of 4 steps on a slab with a leg, a column of one cell, 5 cells long, under it:
+// flattening the steps costs cells next to the set, cutting off the leg cells up to 5 cells from
+// it. Counted cell for cell (distance_power 0) the leg goes first (5 cells for its 8 corners);
+// counted by distance squared, steps go and the leg stays whole.
+TEST(StaircaseSimplification, DistanceWeightedMovesKeepALegAndFlattenTheSteps) {
+  constexpr int kLeg = 5;
+  VoxelSet reference = VoxelSet::uniform(Eigen::Vector3i(12, 6, 8 + kLeg));
+  for (int s = 0; s < 4; ++s) fill(reference, Eigen::Vector3i(2 + 2 * s, 2, 2 + kLeg), Eigen::Vector3i(10, 4, 3 + kLeg + s));
+  fill(reference, Eigen::Vector3i(3, 2, 2), Eigen::Vector3i(4, 3, 2 + kLeg));
+  auto leg_kept = [&](const VoxelSet& v) {
+    for (int k = 2; k < 2 + kLeg; ++k)
+      if (!v.at(3, 2, k)) return false;
+    return true;
+  };
+  const int before = static_cast<int>(polycube_domain(reference).V.rows());
+  for (double power : {0.0, 2.0}) {
+    SCOPED_TRACE(power);
+    VoxelSet v = reference;
+    const StaircaseResult r = simplify_staircases(v, reference, 0, {.corner_budget = before - 8, .distance_power = power});
+    expect_valid(v, 0, r);
+    EXPECT_LE(r.corners, before - 8);
+    // Measured: power 0 cuts the leg in one move (64 -> 38 corners, 5 cells), power 2 flattens two
+    // steps (64 -> 48 corners, 4 cells).
+    EXPECT_EQ(leg_kept(v), power > 0);
+    if (power > 0) {
+      EXPECT_LE(r.mismatch, 8);
+      for (int k = 0; k < 2 + kLeg; ++k) EXPECT_EQ(v.at(3, 2, k), reference.at(3, 2, k)) << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace polyhex
