@@ -173,6 +173,9 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
             // that fails with it: a run that fails in a later stage (or on a tangled map) leaves
             // them to see in ParaView.
             bool kept = false, kept_tets = false;
+            // The report of the last surface map tried, which DIR/report.json keeps if a later
+            // stage fails (the whole run's report replaces it otherwise).
+            nlohmann::json kept_report;
             if (!args->keep.empty()) {
               opt.on_surface_map = [&](const PolycubeMap& m) {
                 ensure_directory(args->keep);
@@ -180,6 +183,11 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 std::filesystem::remove(args->keep + "/tets.vtu");  // another surface map's
                 kept = true;
                 kept_tets = false;
+                kept_report = {{"polyhex_version", kVersion},
+                               {"input", {{"path", args->path}, {"vertices", in.report.vertices},
+                                          {"triangles", in.report.triangles}, {"genus", in.report.genus[0]}}},
+                               {"polycube", polycube_json(m, args->corners)},
+                               {"surface_map", surface_map_json(m, in.report.vertices)}};
               };
               opt.volume.on_failure = [&](const VolumeMap& v) {
                 write_tets(args->keep + "/tets.vtu", v);
@@ -191,9 +199,12 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
               r = hex_pipeline(in.surface, in.report.genus[0], opt);
             } catch (const MeshingError& e) {
               if (!kept) throw;
+              kept_report["error"] = e.what();
+              write_json(args->keep + "/report.json", kept_report);
               throw MeshingError(std::string(e.what()) + " (" + args->keep + " has the last surface map tried: domain.vtp, " +
-                                 (kept_tets ? "surface_map.vtp and its volume map, tets.vtu with cell data inverted)"
-                                            : "surface_map.vtp)"));
+                                 (kept_tets ? "surface_map.vtp and its volume map, tets.vtu with cell data inverted"
+                                            : "surface_map.vtp") +
+                                 ", and report.json with its polycube and the error)");
             }
             if (r.surface.seed.domain.V.rows() > args->corners)
               progress.warn("no polycube within " + std::to_string(args->corners) + " corners; the one with the fewest (" +

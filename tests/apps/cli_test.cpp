@@ -251,7 +251,7 @@ namespace {
 
 // Fertility's layout at the corners it needs winds its patch boundaries around each other (angle
 // distortion over 100): hex says so and exits 3 before the optimization and the volume stage,
-// and with --keep leaves the tangled surface map to see (the twisted polycube's, tried last).
+// and with --keep leaves the tangled surface map to see (the twisted polycube's, tried last)
 TEST(CliHex, ATangledSurfaceMapExits3BeforeTheVolumeStage) {
   POLYHEX_REQUIRE_SHARED();
   const std::string dir = test::scratch_dir();
@@ -268,7 +268,14 @@ TEST(CliHex, ATangledSurfaceMapExits3BeforeTheVolumeStage) {
   EXPECT_TRUE(fs::exists(dir + "/keep/domain.vtp"));
   EXPECT_TRUE(fs::exists(dir + "/keep/surface_map.vtp"));
   EXPECT_FALSE(fs::exists(dir + "/keep/tets.vtu"));
-  EXPECT_FALSE(fs::exists(dir + "/keep/report.json"));
+  // and its report: the polycube and the map that failed, and why.
+  ASSERT_TRUE(fs::exists(dir + "/keep/report.json"));
+  const auto j = nlohmann::json::parse(test::read_file(dir + "/keep/report.json"));
+  EXPECT_NE(r.err.find(j["error"].get<std::string>()), std::string::npos) << j["error"] << "\n" << r.err;
+  EXPECT_FALSE(j["polycube"]["untwisted"].get<bool>());
+  EXPECT_EQ(j["input"]["genus"], 4);
+  EXPECT_GT(j["surface_map"]["initial"]["angle_distortion"].get<double>(), 10.0);
+  EXPECT_FALSE(j.contains("hex"));
 }
 
 TEST(CliHex, SphereGivesAHexMeshWithTheContractReport) {
