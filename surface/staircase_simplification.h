@@ -18,7 +18,7 @@ struct StaircaseOptions {
   /// such cell counts its distance, in cells (Chebyshev, up to 16), to what it should belong to,
   /// to this power: a cell of the reference outside the set its distance to the set, a cell of the
   /// set outside the reference its distance to the reference. Flattening a staircase costs its
-  /// cells at distance 1; cutting off a protrusion L cells long (an ear) about L^(power + 1).
+  /// cells at distance 1; cutting off a protrusion L cells long (an ear) about L^(power + 1) / (power + 1).
   double distance_power = 0;
 };
 
