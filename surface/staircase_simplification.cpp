@@ -75,32 +75,17 @@ struct Move {
   char value = 0;
 };
 
-// Chebyshev distance, in cells, from every cell to the nearest cell of `set` (0 in it), at most
-// `cap`: a 26-neighbour breadth-first front.
-std::vector<int> cell_distances(const VoxelSet& set, int cap) {
-  const Eigen::Vector3i& n = set.dims;
-  std::vector<int> d(set.inside.size(), cap);
-  std::vector<long long> front;
-  for (size_t c = 0; c < set.inside.size(); ++c)
-    if (set.inside[c]) d[c] = 0, front.push_back(static_cast<long long>(c));
-  for (int r = 1; r < cap && !front.empty(); ++r) {
-    std::vector<long long> next;
-    for (long long c : front) {
-      const Eigen::Vector3i p = set.cell(c);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Vector3i q = p + Eigen::Vector3i(dx, dy, dz);
-            if ((q.array() < 0).any() || (q.array() >= n.array()).any()) continue;
-            const long long i = set.index(q.x(), q.y(), q.z());
-            if (d[static_cast<size_t>(i)] <= r) continue;
-            d[static_cast<size_t>(i)] = r;
-            next.push_back(i);
-          }
-    }
-    front = std::move(next);
-  }
-  return d;
+// Chebyshev distance, in cells, from cell p to the nearest cell of `set`, searched shell by shell
+// up to `cap` (returned when none is nearer).
+int chebyshev_distance(const VoxelSet& set, const Eigen::Vector3i& p, int cap) {
+  for (int r = 1; r < cap; ++r)
+    for (int dz = -r; dz <= r; ++dz)
+      for (int dy = -r; dy <= r; ++dy) {
+        const bool face = std::abs(dz) == r || std::abs(dy) == r;  // else only dx = -r and r are on the shell
+        for (int dx = -r; dx <= r; dx += face ? 1 : 2 * r)
+          if (set.at(p.x() + dx, p.y() + dy, p.z() + dz)) return r;
+      }
+  return cap;
 }
 
 class Simplifier {
@@ -109,12 +94,6 @@ class Simplifier {
       : v_(v), ref_(reference), power_(power) {
     const Eigen::Vector3i p = v_.dims + Eigen::Vector3i::Ones();
     stamp_.assign(static_cast<size_t>(p.prod()), 0);
-    if (power_ > 0) {
-      // Outside the reference: how far from it (static); inside it, the set's distance is searched.
-      std::vector<int> d = cell_distances(reference, kCap);
-      outside_weight_.resize(d.size());
-      for (size_t c = 0; c < d.size(); ++c) outside_weight_[c] = std::pow(static_cast<double>(d[c]), power_);
-    }
   }
 
   // The planar regions of the boundary, each as the cells behind its faces, with its direction.
@@ -165,18 +144,8 @@ class Simplifier {
   // a cell of the reference outside the set.
   double weight(long long c) const {
     if (!(power_ > 0)) return 1;
-    if (!ref_.inside[static_cast<size_t>(c)]) return outside_weight_[static_cast<size_t>(c)];
-    const Eigen::Vector3i p = v_.cell(c);
-    for (int r = 1; r < kCap; ++r) {
-      // The shell of Chebyshev radius r around p.
-      for (int dz = -r; dz <= r; ++dz)
-        for (int dy = -r; dy <= r; ++dy) {
-          const bool face = std::abs(dz) == r || std::abs(dy) == r;
-          for (int dx = -r; dx <= r; dx += face ? 1 : 2 * r)
-            if (v_.at(p.x() + dx, p.y() + dy, p.z() + dz)) return std::pow(static_cast<double>(r), power_);
-        }
-    }
-    return std::pow(static_cast<double>(kCap), power_);
+    const VoxelSet& to = ref_.inside[static_cast<size_t>(c)] ? v_ : ref_;
+    return std::pow(static_cast<double>(chebyshev_distance(to, v_.cell(c), kCap)), power_);
   }
 
   // What applying the move would do, without applying it.
@@ -228,7 +197,6 @@ class Simplifier {
   VoxelSet& v_;
   const VoxelSet& ref_;
   double power_ = 0;
-  std::vector<double> outside_weight_;
   std::vector<int> stamp_;
   int epoch_ = 0;
   std::vector<std::array<int, 3>> points_;
