@@ -184,8 +184,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                 kept = true;
                 kept_tets = false;
                 kept_report = {{"polyhex_version", kVersion},
-                               {"input", {{"path", args->path}, {"vertices", in.report.vertices},
-                                          {"triangles", in.report.triangles}, {"genus", in.report.genus[0]}}},
+                               {"input", input_json(args->path, in)},
                                {"polycube", polycube_json(m, args->corners)},
                                {"surface_map", surface_map_json(m, in.report.vertices)}};
               };
@@ -251,8 +250,7 @@ Command add_hex(CLI::App& app, const GlobalOptions& g) {
                                         : std::count(r.targets.cube.begin(), r.targets.cube.end(), 1);
             nlohmann::json report = {
                 {"polyhex_version", kVersion},
-                {"input", {{"path", args->path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
-                           {"genus", in.report.genus[0]}}},
+                {"input", input_json(args->path, in)},
                 {"polycube", polycube_json(r.surface, args->corners)},
                 {"surface_map", surface_map_json(r.surface, in.report.vertices)},
                 {"volume_map", volume_map_json(r.volume)},

@@ -58,8 +58,7 @@ Command add_polycube(CLI::App& app, const GlobalOptions& g) {
             write_surface_stage(args->dir, m);
             nlohmann::json report = {
                 {"polyhex_version", kVersion},
-                {"input", {{"path", args->path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
-                           {"genus", in.report.genus[0]}}},
+                {"input", input_json(args->path, in)},
                 {"polycube", polycube_json(m, args->corners)},
                 {"surface_map", surface_map_json(m, in.report.vertices)},
                 {"timings_s", {{"polycube", m.seconds_domain}, {"layout", m.seconds_layout}, {"surface_map", m.seconds_map},

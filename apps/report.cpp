@@ -154,6 +154,11 @@ void write_surface_stage(const std::string& dir, const PolycubeMap& m) {
              {"area_distortion", m.distortion.per_triangle_area, false}});
 }
 
+nlohmann::json input_json(const std::string& path, const ValidatedInput& in) {
+  return {{"path", path}, {"vertices", in.report.vertices}, {"triangles", in.report.triangles},
+          {"genus", in.report.genus[0]}};
+}
+
 nlohmann::json polycube_json(const PolycubeMap& m, int corner_budget) {
   const auto& d = m.seed.domain;
   nlohmann::json candidates = nlohmann::json::array();

@@ -25,6 +25,8 @@ struct ValidatedInput {
 /// Reads and validates SURFACE for a pipeline command: one closed, manifold component.
 /// @throws InvalidInput naming the file and the first problem
 ValidatedInput read_validated(const std::string& path, Progress& progress);
+/// The report's `input` section of a surface read from `path`.
+nlohmann::json input_json(const std::string& path, const ValidatedInput& in);
 
 /// Peak resident memory of this process, in MB.
 double peak_rss_mb();
